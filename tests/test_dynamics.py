@@ -2,7 +2,6 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
-from scipy.integrate import solve_ivp
 
 from tspaper import dynamics as d
 
@@ -60,20 +59,15 @@ def test_premise_ratios_are_finite_at_zero_angles(params):
 
 def test_unforced_frictionless_arm_conserves_energy(params):
     p = params.replace(k1=0.0, k2=0.0)
-    x0 = np.array([1.0, -0.5, 0.0, 2.0])
-    sol = solve_ivp(lambda t, x: d.forward_dynamics(x, [0, 0], p), (0, 10), x0,
-                    method="DOP853", rtol=1e-12, atol=1e-12, dense_output=False,
-                    t_eval=np.linspace(0, 10, 201))
-    e = d.energy(sol.y.T, p)
+    _, x = d.free_response([1.0, -0.5, 0.0, 2.0], 10.0, p)
+    e = d.energy(x, p)
     # The requirement of the modelling issue: relative drift below 1e-8.
     assert np.abs(e - e[0]).max() / abs(e[0]) < 1e-8
 
 
 def test_viscous_friction_dissipates_energy(params):
-    x0 = np.array([1.0, -0.5, 0.0, 2.0])
-    sol = solve_ivp(lambda t, x: d.forward_dynamics(x, [0, 0], params), (0, 5), x0,
-                    rtol=1e-10, atol=1e-10, t_eval=np.linspace(0, 5, 101))
-    e = d.energy(sol.y.T, params)
+    _, x = d.free_response([1.0, -0.5, 0.0, 2.0], 5.0, params, n=101)
+    e = d.energy(x, params)
     assert np.all(np.diff(e) <= 1e-9)
     assert e[-1] < e[0]
 
@@ -84,3 +78,10 @@ def test_gravity_torque_is_the_gradient_of_potential_energy(params, rng):
     grad = [(d.energy(np.r_[q + h * e, 0, 0], params) - d.energy(np.r_[q - h * e, 0, 0], params)) / (2 * h)
             for e in np.eye(2)]
     assert np.allclose(grad, d.gravity_torque(q, params), rtol=1e-7)
+
+
+def test_scalar_fast_path_equals_vectorised_path(params, rng):
+    x, u = rng.uniform(-3, 3, (50, 4)), rng.uniform(-30, 30, (50, 2))
+    batch = d.forward_dynamics(x, u, params)
+    single = np.array([d.forward_dynamics(xi, ui, params) for xi, ui in zip(x, u)])
+    assert np.allclose(batch, single, rtol=1e-14, atol=1e-12)

@@ -14,6 +14,7 @@ on sympy symbols; :mod:`tspaper.symbolic` uses that to prove it exact.
 
 from __future__ import annotations
 
+import math
 from types import SimpleNamespace
 from typing import Any
 
@@ -32,6 +33,7 @@ __all__ = [
     "state_matrices",
     "state_matrices_from_premises",
     "energy",
+    "free_response",
     "PREMISE_NAMES",
 ]
 
@@ -165,6 +167,8 @@ def forward_dynamics(x: ArrayLike, tau: ArrayLike, params) -> NDArray:
     >>> forward_dynamics([0, 0, 0, 0], [0, 0], PAPER_PARAMS)
     array([0., 0., 0., 0.])
     """
+    if np.ndim(x) == 1 and np.ndim(tau) == 1 and len(x) == 4 and len(tau) == 2:
+        return np.array(_forward_dynamics_scalar(*map(float, x), *map(float, tau), params))
     q1, q2, dq1, dq2 = _split(x)
     tau = np.asarray(tau, dtype=float)
     a1, a2, a3, a4, a5 = lumped_coefficients(params)
@@ -179,6 +183,20 @@ def forward_dynamics(x: ArrayLike, tau: ArrayLike, params) -> NDArray:
     ddq1 = (a3 * rhs1 - m12 * rhs2) * inv_det
     ddq2 = (m11 * rhs2 - m12 * rhs1) * inv_det
     return np.stack(np.broadcast_arrays(dq1, dq2, ddq1, ddq2), -1)
+
+
+def _forward_dynamics_scalar(q1, q2, dq1, dq2, tau1, tau2, params):
+    """Same formulas as :func:`forward_dynamics` on Python floats (fast path)."""
+    a1, a2, a3, a4, a5 = lumped_coefficients(params)
+    c, s = math.cos(q2), math.sin(q2)
+    s12 = math.sin(q1 + q2)
+    m11 = a1 + 2 * a2 * c
+    m12 = a3 + a2 * c
+    rhs1 = (tau1 + a2 * s * (2 * dq1 * dq2 + dq2 * dq2)
+            - params.k1 * dq1 - a4 * math.sin(q1) - a5 * s12)
+    rhs2 = tau2 - a2 * s * dq1 * dq1 - params.k2 * dq2 - a5 * s12
+    inv_det = 1.0 / (m11 * a3 - m12 * m12)
+    return (dq1, dq2, (a3 * rhs1 - m12 * rhs2) * inv_det, (m11 * rhs2 - m12 * rhs1) * inv_det)
 
 
 def premise_variables(x: ArrayLike, params) -> NDArray:
@@ -240,3 +258,19 @@ def energy(x: ArrayLike, params) -> NDArray:
     _, _, _, a4, a5 = lumped_coefficients(params)
     potential = a4 * (1 - np.cos(q1)) + a5 * (1 - np.cos(q1 + q2))
     return kinetic + potential
+
+
+def free_response(x0: ArrayLike, t_final: float, params, n: int = 501,
+                  rtol: float = 1e-12) -> tuple[NDArray, NDArray]:
+    """Unforced motion from ``x0``: times (n,) and states (n, 4).
+
+    Integrated with DOP853 at ``rtol = atol``; used for the energy check.
+    """
+    from scipy.integrate import solve_ivp
+
+    t = np.linspace(0.0, t_final, n)
+    sol = solve_ivp(lambda _, x: forward_dynamics(x, (0.0, 0.0), params), (0.0, t_final),
+                    np.asarray(x0, float), method="DOP853", rtol=rtol, atol=rtol, t_eval=t)
+    if not sol.success:
+        raise RuntimeError(f"integration failed: {sol.message}")
+    return sol.t, sol.y.T

@@ -28,6 +28,8 @@ __all__ = [
     "printed_premise_variants",
     "corrections_table",
     "is_zero",
+    "printed_premises",
+    "numeric_premises",
     "witness_value",
     "prove_eq2",
     "prove_state_space",
@@ -243,6 +245,39 @@ def printed_premise_variants() -> dict[str, dict[str, sp.Expr]]:
                 "why": "OCR reads '2 cos q2' for 'a2 cos q2': the printed "
                        "denominator is not det M and vanishes inside the workspace"},
     }
+
+
+def printed_premises() -> list[sp.Expr]:
+    """z1…z11 as the OCR prints them, each built on the printed z11.
+
+    This is the "as printed" reading: signs of z3 and z8 as printed and
+    "2 cos q2" wherever the OCR shows it.
+    """
+    S = SYMBOLS
+    z = premise_expressions()
+    variants = printed_premise_variants()
+    z11_true, z11_printed = z[10], variants["z11"]["printed"]
+    out = []
+    for k, zk in enumerate(z, start=1):
+        e = variants[f"z{k}"]["printed"] if f"z{k}" in variants else zk
+        out.append(e.subs(z11_true, z11_printed) if k != 11 else z11_printed)
+    return out
+
+
+def numeric_premises(premises: list[sp.Expr], params):
+    """A vectorised numeric function x (..., 4) -> z (..., 11) for ``premises``."""
+    import numpy as np
+
+    S = SYMBOLS
+    values = {getattr(S, n): getattr(params, n) for n in _names.split()}
+    exprs = [sp.sympify(e).subs(values) for e in premises]
+    fn = sp.lambdify((S.q1, S.q2, S.dq1, S.dq2), exprs, "numpy")
+
+    def premises_of(x):
+        x = np.asarray(x, float)
+        cols = fn(x[..., 0], x[..., 1], x[..., 2], x[..., 3])
+        return np.stack(np.broadcast_arrays(*cols), -1)
+    return premises_of
 
 
 def corrections_table() -> list[dict[str, object]]:

@@ -42,6 +42,9 @@ __all__ = [
     "uncertainty_residual",
     "coverage",
     "affine_coefficients",
+    "grid_bounds",
+    "membership_pairing",
+    "vertex_properties",
 ]
 
 STATE_NAMES = ("q1", "q2", "dq1", "dq2")
@@ -416,6 +419,21 @@ def search_bounds(
     return out
 
 
+def grid_bounds(premises: Callable[[NDArray], NDArray], box: ArrayLike,
+                grid: int | Sequence[int] = 21) -> NDArray:
+    """Min and max of each premise over a plain grid of the box, shape (p, 2).
+
+    A grid alone under-estimates bounds, and across a singularity it returns
+    whatever the nearest grid point gives; see :func:`search_bounds`.
+    """
+    box = np.asarray(box, dtype=float)
+    counts = [grid] * len(box) if np.isscalar(grid) else list(grid)
+    axes = [np.linspace(lo, hi, n) for (lo, hi), n in zip(box, counts)]
+    pts = np.stack(np.meshgrid(*axes, indexing="ij"), -1).reshape(-1, len(box))
+    z = premises(pts)
+    return np.stack([z.min(0), z.max(0)], -1)
+
+
 # --------------------------------------------------------------------------
 # The arm: premise bounds by analysis
 # --------------------------------------------------------------------------
@@ -675,3 +693,61 @@ def coverage(model: SectorModel, x: ArrayLike, tol: float = 1e-9) -> dict[str, N
     scale = 1.0 + np.linalg.norm(dA.reshape(dA.shape[:-2] + (-1,)), axis=-1)
     covered = (residual <= tol * scale) & (np.abs(delta).max(-1) <= 1 + tol)
     return {"delta": delta, "residual": residual, "covered": covered}
+
+
+def membership_pairing(model: SectorModel, table: Sequence[Sequence[int]],
+                       weight_of_min: Sequence[int]) -> dict[str, object]:
+    """Check a printed membership table against the model's vertex order.
+
+    Parameters
+    ----------
+    model : SectorModel
+    table : sequence of r tuples
+        For rule i, the printed weight index of each premise (Table 3 gives
+        h1 = w50 w101 w111 as (0, 1, 1)).
+    weight_of_min : sequence of int
+        For each premise, which printed index (0 or 1) is the grade of its
+        minimum, i.e. (z_max − z)/(z_max − z_min).
+
+    Returns
+    -------
+    dict
+        ``pairs_with``: the 0-based vertex each printed h_i really weights;
+        ``consistent``: whether h_i pairs with vertex i for every i, which is
+        what Σ h_i z_vertex(i) = z needs.
+    """
+    table = np.asarray(table, int)
+    w_min = np.asarray(weight_of_min, int)
+    bits = np.where(table == w_min, 0, 1)            # 0 -> min, 1 -> max
+    p = table.shape[1]
+    index = bits @ (2 ** np.arange(p - 1, -1, -1))
+    return {"pairs_with": index, "consistent": bool(np.all(index == np.arange(len(table))))}
+
+
+def vertex_properties(model: SectorModel) -> list[dict[str, object]]:
+    """Controllability and input-matrix properties of each vertex system.
+
+    For each (A_i, B_i): the rank of [B, AB, …, A^{n-1}B], and the
+    eigenvalues of the lower 2×2 block of B_i, which for the arm should be
+    M(q)^-1 and hence symmetric positive definite.
+    """
+    out = []
+    n = model.A.shape[1]
+    for i, (A, B) in enumerate(zip(model.A, model.B), start=1):
+        blocks = [B]
+        for _ in range(n - 1):
+            blocks.append(A @ blocks[-1])
+        ctrb = np.hstack(blocks)
+        lower = B[-B.shape[1]:, :]
+        eig = np.linalg.eigvals(lower)
+        out.append({
+            "rule": i,
+            "premises": dict(zip(model.names, model.vertex_premises[i - 1])),
+            "ctrb_rank": int(np.linalg.matrix_rank(ctrb)),
+            "ctrb_cond": float(np.linalg.cond(ctrb)),
+            "b_eigenvalues": eig,
+            "b_symmetric": bool(np.allclose(lower, lower.T)),
+            "b_positive_definite": bool(np.allclose(lower, lower.T)
+                                        and np.all(np.linalg.eigvalsh(lower) > 0)),
+        })
+    return out

@@ -1,0 +1,40 @@
+# Jupyter Book 1.x configuration (the book's sources are in book/).
+title: "T-S fuzzy control of a 2-DoF arm: a reproduction"
+author: The tspaper authors
+copyright: "2026"
+only_build_toc_files: true
+
+execute:
+  # Local builds reuse outputs of unchanged notebooks. The cache key ignores
+  # the tspaper sources, so CI forces execution (see .ci/run).
+  execute_notebooks: cache
+  timeout: 600
+  allow_errors: false
+  stderr_output: show
+
+parse:
+  myst_enable_extensions:
+    - amsmath
+    - dollarmath
+    - colon_fence
+    - deflist
+    - substitution
+
+bibtex_bibfiles:
+  - references.bib
+
+launch_buttons:
+  binderhub_url: https://mybinder.org
+  colab_url: https://colab.research.google.com
+  notebook_interface: classic
+
+sphinx:
+  config:
+    nb_execution_raise_on_error: true
+    nb_merge_streams: true
+    numfig: true
+    math_numfig: true
+    math_eqref_format: "Eq. {number}"
+    bibtex_reference_style: author_year
+    html_show_copyright: false
+    suppress_warnings: []

@@ -1,0 +1,6 @@
+# Table of contents; book/_toc.yml is a symlink to this file.
+format: jb-book
+root: intro
+chapters:
+  - file: model
+  - file: tsmodel

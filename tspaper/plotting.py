@@ -1,0 +1,35 @@
+"""Drawing helpers shared by the chapters: the arm and its frame.
+
+Only matplotlib code lives here; every number drawn comes from the other
+modules.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .kinematics import elbow_position, tip_position
+
+__all__ = ["draw_arm"]
+
+
+def draw_arm(ax, q, params, *, color="C0", label=None, frame=True):
+    """Draw the two links at joint angles ``q`` on a matplotlib axis.
+
+    The paper's y axis points along gravity; the plot shows it pointing down.
+    Returns the line artist.
+    """
+    q = np.asarray(q, dtype=float)
+    pts = np.array([[0.0, 0.0], elbow_position(q, params), tip_position(q, params)])
+    (line,) = ax.plot(pts[:, 0], pts[:, 1], "-o", color=color, lw=4, ms=8, label=label,
+                      solid_capstyle="round")
+    if frame:
+        reach = params.L1 + params.L2
+        ax.axhline(0, color="0.8", lw=0.8)
+        ax.axvline(0, color="0.8", lw=0.8)
+        ax.set_xlim(-reach, reach)
+        ax.set_ylim(reach, -0.3 * reach)  # y (gravity) pointing down
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m), along gravity")
+    return line
