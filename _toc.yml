@@ -4,3 +4,4 @@ root: intro
 chapters:
   - file: model
   - file: tsmodel
+  - file: lmi

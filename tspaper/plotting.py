@@ -10,7 +10,7 @@ import numpy as np
 
 from .kinematics import elbow_position, tip_position
 
-__all__ = ["draw_arm"]
+__all__ = ["draw_arm", "ellipse_projection"]
 
 
 def draw_arm(ax, q, params, *, color="C0", label=None, frame=True):
@@ -33,3 +33,16 @@ def draw_arm(ax, q, params, *, color="C0", label=None, frame=True):
         ax.set_xlabel("x (m)")
         ax.set_ylabel("y (m), along gravity")
     return line
+
+
+def ellipse_projection(X, level: float, idx=(0, 1), n: int = 200):
+    """Boundary of the projection of {x : xᵀ X⁻¹ x <= level} on two axes.
+
+    The projection of that ellipsoid on coordinates ``idx`` is
+    {y : yᵀ X_s⁻¹ y <= level} with X_s the matching 2×2 block of X.
+    Returns an (n, 2) array of boundary points.
+    """
+    Xs = np.asarray(X, float)[np.ix_(idx, idx)]
+    L = np.linalg.cholesky(Xs)
+    t = np.linspace(0, 2 * np.pi, n)
+    return np.sqrt(level) * (L @ np.stack([np.cos(t), np.sin(t)])).T

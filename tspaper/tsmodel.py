@@ -36,6 +36,8 @@ __all__ = [
     "full_model",
     "paper_reduced_model",
     "reduced_model",
+    "coupled_reduced_model",
+    "trapezoid_model",
     "KEPT_PREMISES",
     "APPROXIMATED_PREMISES",
     "sinc_range",
@@ -309,7 +311,9 @@ def sector_model(
     bounds : array_like, shape (p, 2)
         [min, max] of each premise over the region of interest.
     matrices : callable
-        z (..., p) -> (A (..., n, n), B (..., n, m)); must be affine in z.
+        z (..., p) -> (A (..., n, n), B (..., n, m)); must be affine in each
+        premise separately (multi-affine), which product memberships
+        interpolate exactly.
     names : sequence of str, optional
     region : Region, optional
 
@@ -321,7 +325,7 @@ def sector_model(
     Raises
     ------
     ValueError
-        If ``matrices`` is not affine in z (checked at random points).
+        If ``matrices`` is not multi-affine in z (checked at random points).
 
     Examples
     --------
@@ -357,18 +361,27 @@ def sector_model(
 
 
 def _check_affine(matrices, bounds, trials: int = 3) -> None:
+    """Reject maps that are not affine in each premise (multi-affine).
+
+    Product memberships interpolate a multi-affine map exactly, so affinity
+    along each premise, the others fixed, is what sector nonlinearity needs.
+    """
     rng = np.random.default_rng(12345)
     lo, hi = bounds[:, 0], bounds[:, 1]
     for _ in range(trials):
-        za, zb = rng.uniform(lo, hi), rng.uniform(lo, hi)
+        base = rng.uniform(lo, hi)
         t = rng.uniform()
-        mid = [t * a + (1 - t) * b for a, b in zip(matrices(za), matrices(zb))]
-        at = matrices(t * za + (1 - t) * zb)
-        for m_mid, m_at in zip(mid, at):
-            scale = 1.0 + np.abs(m_mid).max()
-            if np.abs(np.asarray(m_mid) - np.asarray(m_at)).max() > 1e-9 * scale:
-                raise ValueError("matrices(z) is not affine in z; sector "
-                                 "nonlinearity needs A(z), B(z) affine in the premises")
+        for j in range(len(bounds)):
+            za, zb = base.copy(), base.copy()
+            za[j], zb[j] = rng.uniform(lo[j], hi[j]), rng.uniform(lo[j], hi[j])
+            mid = [t * a + (1 - t) * b for a, b in zip(matrices(za), matrices(zb))]
+            at = matrices(t * za + (1 - t) * zb)
+            for m_mid, m_at in zip(mid, at):
+                scale = 1.0 + np.abs(m_mid).max()
+                if np.abs(np.asarray(m_mid) - np.asarray(m_at)).max() > 1e-9 * scale:
+                    raise ValueError(
+                        "matrices(z) is not affine in each premise; sector "
+                        "nonlinearity needs A(z), B(z) multi-affine in the premises")
 
 
 def affine_coefficients(matrices, p: int) -> tuple[NDArray, NDArray, NDArray, NDArray]:
@@ -584,7 +597,8 @@ def full_model(params, region: Region = PAPER_REGION,
 def reduced_model(params, region: Region = PAPER_REGION,
                   kept: Sequence[int] = KEPT_PREMISES,
                   uncertainty: str = "rigorous",
-                  bounds: ArrayLike | None = None) -> SectorModel:
+                  bounds: ArrayLike | None = None,
+                  dependent: dict[int, dict[int, float]] | None = None) -> SectorModel:
     """A T-S model on the premises ``kept``; the others at midpoint ± radius.
 
     Parameters
@@ -601,6 +615,10 @@ def reduced_model(params, region: Region = PAPER_REGION,
         (only for the paper's choice of kept premises).
     bounds : array_like, optional
         Premise bounds; computed by :func:`premise_bounds` if omitted.
+    dependent : dict, optional
+        Premises that are exact linear functions of the kept ones,
+        ``{k: {j: c_j}}`` meaning z_k = Σ_j c_j z_j; they are substituted
+        exactly rather than approximated.
 
     Returns
     -------
@@ -611,7 +629,8 @@ def reduced_model(params, region: Region = PAPER_REGION,
     premises, matrices = _arm_functions(params)
     bounds = premise_bounds(params, region) if bounds is None else np.asarray(bounds, float)
     kept = tuple(kept)
-    approx = tuple(k for k in range(11) if k not in kept)
+    dependent = dict(dependent or {})
+    approx = tuple(k for k in range(11) if k not in kept and k not in dependent)
     mid = bounds.mean(1)
     rad = (bounds[:, 1] - bounds[:, 0]) / 2
 
@@ -619,6 +638,8 @@ def reduced_model(params, region: Region = PAPER_REGION,
         zk = np.asarray(zk, float)
         z = np.broadcast_to(mid, zk.shape[:-1] + (11,)).copy()
         z[..., list(kept)] = zk
+        for k, coef in dependent.items():
+            z[..., k] = sum(c * zk[..., kept.index(j)] for j, c in coef.items())
         return matrices(z)
 
     model = sector_model(lambda x: premises(x)[..., list(kept)], bounds[list(kept)],
@@ -637,6 +658,80 @@ def reduced_model(params, region: Region = PAPER_REGION,
         raise ValueError(f"uncertainty must be 'rigorous' or 'paper', got {uncertainty!r}")
     extra = {"midpoints": mid, "radii": rad, "kept": kept, "approximated": approx,
              "full_bounds": bounds, "exact": lambda x: dynamics.state_matrices(x, params)}
+    return SectorModel(model.A, model.B, model.bounds, model.premises, model.names,
+                       region, unc, extra)
+
+
+def coupled_reduced_model(params, region: Region = PAPER_REGION,
+                          bounds: ArrayLike | None = None) -> SectorModel:
+    """A 4-rule model on (z10, z11), with z5 = a3 z11 + a2 z10 substituted.
+
+    z5 is an exact linear function of z10 and z11, so keeping it as a third
+    premise only adds vertices the arm cannot reach. B stays exact; the
+    other eight premises carry the rigorous uncertainty.
+    """
+    _, a2, a3, _, _ = lumped_coefficients(params)
+    return reduced_model(params, region, kept=(9, 10), uncertainty="rigorous",
+                         bounds=bounds, dependent={4: {9: a2, 10: a3}})
+
+
+def trapezoid_model(params, region: Region = PAPER_REGION,
+                    bounds: ArrayLike | None = None) -> SectorModel:
+    """A 4-rule model whose (z10, z11) polytope hugs the reachable curve.
+
+    On the arm, z5 = a3 z11 + a2 z10 and (z10, z11) lies on the convex curve
+    z11 = (1 + sqrt(1 + 4 D a2² z10²)) / (2 D), D = a3 (a1 − a3). The curve
+    lies in the trapezoid bounded by z11 = z11,min (its tangent at q2 = 0),
+    the chord z11 = z11,max and the tangents at its two ends. With the
+    premises ζ1 = z11 and ζ2 = z10 / w(z11) ∈ [−1, 1], w the trapezoid's
+    half-width, A and B are bilinear in (ζ1, ζ2), and the four vertices all
+    have positive definite input blocks (|z10| < z11 √D / a2 there).
+
+    Requires the region's q2 range to be [−π, π], so that the curve runs
+    from cos q2 = −1 to 1. The other eight premises carry the rigorous
+    uncertainty.
+    """
+    box = region.box
+    if not np.allclose(box[1], [-np.pi, np.pi]):
+        raise ValueError("trapezoid_model needs the q2 range [-pi, pi]")
+    a1, a2, a3, _, _ = lumped_coefficients(params)
+    premises, matrices = _arm_functions(params)
+    bounds = premise_bounds(params, region) if bounds is None else np.asarray(bounds, float)
+    z11lo, z11hi = bounds[10]
+    z10hi = bounds[9, 1]
+    D = a3 * (a1 - a3)
+    k = 4 * D * a2**2
+    slope = k * z10hi / (2 * D * np.sqrt(1 + k * z10hi**2))   # dz11/dz10 at the end
+    base = z10hi - (z11hi - z11lo) / slope                   # half-width at z11,min
+    if not 0 < base < z11lo * np.sqrt(D) / a2:
+        raise ValueError("trapezoid construction failed for these parameters")
+
+    def half_width(z11):
+        return base + (z11 - z11lo) * (z10hi - base) / (z11hi - z11lo)
+
+    mid = bounds.mean(1)
+    rad = (bounds[:, 1] - bounds[:, 0]) / 2
+
+    def zeta(x):
+        z = premises(x)
+        return np.stack([z[..., 10], z[..., 9] / half_width(z[..., 10])], -1)
+
+    def zeta_matrices(zt):
+        zt = np.asarray(zt, float)
+        z = np.broadcast_to(mid, zt.shape[:-1] + (11,)).copy()
+        z[..., 10] = zt[..., 0]
+        z[..., 9] = zt[..., 1] * half_width(zt[..., 0])
+        z[..., 4] = a3 * z[..., 10] + a2 * z[..., 9]
+        return matrices(z)
+
+    model = sector_model(zeta, [[z11lo, z11hi], [-1.0, 1.0]], zeta_matrices,
+                         ("z11", "zeta"), region)
+    approx = tuple(k for k in range(11) if k not in (4, 9, 10))
+    _, dA, _, _ = affine_coefficients(matrices, 11)
+    unc = _rigorous_uncertainty(dA, rad, approx)
+    extra = {"midpoints": mid, "radii": rad, "kept": (9, 10), "approximated": approx,
+             "full_bounds": bounds, "exact": lambda x: dynamics.state_matrices(x, params),
+             "half_width": half_width}
     return SectorModel(model.A, model.B, model.bounds, model.premises, model.names,
                        region, unc, extra)
 
