@@ -5,3 +5,4 @@ chapters:
   - file: model
   - file: tsmodel
   - file: lmi
+  - file: simulation

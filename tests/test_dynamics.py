@@ -85,3 +85,15 @@ def test_scalar_fast_path_equals_vectorised_path(params, rng):
     batch = d.forward_dynamics(x, u, params)
     single = np.array([d.forward_dynamics(xi, ui, params) for xi, ui in zip(x, u)])
     assert np.allclose(batch, single, rtol=1e-14, atol=1e-12)
+
+
+def test_single_state_fast_paths_equal_batch_paths(params, rng):
+    x = rng.uniform(-3, 3, (30, 4))
+    ddq = rng.uniform(-5, 5, (30, 2))
+    for fn, args in ((d.premise_variables, (x,)), (d.gravity_torque, (x[:, :2],)),
+                     (d.inverse_dynamics, (x[:, :2], x[:, 2:], ddq))):
+        batch = fn(*args, params)
+        single = np.array([fn(*(a[i] for a in args), params) for i in range(30)])
+        assert np.allclose(batch, single, rtol=1e-13, atol=1e-12), fn.__name__
+    assert np.allclose(d.premise_variables([0.0, 0.0, 1.0, 1.0], params),
+                       d.premise_variables(np.zeros((1, 4)) + [0, 0, 1, 1], params)[0])

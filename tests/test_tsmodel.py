@@ -156,3 +156,12 @@ class TestReducedModel:
         # Counterexamples exist: ΔA(x) is not of the form H_a diag(f) W_a.
         assert not np.all(c["covered"])
         assert c["residual"].max() > 1.0
+
+
+def test_single_state_memberships_equal_batch_memberships(paper, rng):
+    x = t.PAPER_REGION.sample(50, seed=9)
+    batch = paper.memberships(x)
+    single = np.array([paper.memberships(xi) for xi in x])
+    assert np.allclose(batch, single, rtol=1e-13, atol=1e-15)
+    with pytest.raises(t.OutsideRegionError, match="z11"):
+        paper.memberships_from_premises([0.5, 0.0, 5.0])

@@ -42,6 +42,18 @@ PREMISE_NAMES = tuple(f"z{i}" for i in range(1, 12))
 NUMPY_BACKEND = SimpleNamespace(
     sin=np.sin, cos=np.cos, sinc=lambda v: np.sinc(np.asarray(v) / np.pi)
 )
+MATH_BACKEND = SimpleNamespace(
+    sin=math.sin, cos=math.cos, sinc=lambda v: math.sin(v) / v if v != 0.0 else 1.0
+)
+
+
+def _is_single(*arrays, sizes) -> bool:
+    """True for one state given as 1-D sequences: use the float fast path."""
+    for a, n in zip(arrays, sizes):
+        if not ((type(a) is np.ndarray and a.shape == (n,))
+                or (type(a) in (list, tuple) and len(a) == n and np.ndim(a) == 1)):
+            return False
+    return True
 
 
 # --------------------------------------------------------------------------
@@ -122,8 +134,11 @@ def coriolis_matrix(q: ArrayLike, dq: ArrayLike, params) -> NDArray:
 
 def gravity_torque(q: ArrayLike, params) -> NDArray:
     """Gravity torque G(q), shape (..., 2)."""
-    q = np.asarray(q, dtype=float)
     _, _, _, a4, a5 = lumped_coefficients(params)
+    if _is_single(q, sizes=(2,)):
+        s12 = math.sin(float(q[0]) + float(q[1]))
+        return np.array([a4 * math.sin(float(q[0])) + a5 * s12, a5 * s12])
+    q = np.asarray(q, dtype=float)
     s12 = np.sin(q[..., 0] + q[..., 1])
     return np.stack([a4 * np.sin(q[..., 0]) + a5 * s12, a5 * s12], -1)
 
@@ -137,6 +152,9 @@ def inverse_dynamics(q: ArrayLike, dq: ArrayLike, ddq: ArrayLike, params) -> NDA
     >>> inverse_dynamics([0, 0], [0, 0], [0, 0], PAPER_PARAMS)
     array([0., 0.])
     """
+    if _is_single(q, dq, ddq, sizes=(2, 2, 2)):
+        return np.array(_inverse_dynamics_scalar(*map(float, q), *map(float, dq),
+                                                 *map(float, ddq), params))
     q, dq, ddq = (np.asarray(v, dtype=float) for v in (q, dq, ddq))
     M = mass_matrix(q, params)
     C = coriolis_matrix(q, dq, params)
@@ -167,7 +185,7 @@ def forward_dynamics(x: ArrayLike, tau: ArrayLike, params) -> NDArray:
     >>> forward_dynamics([0, 0, 0, 0], [0, 0], PAPER_PARAMS)
     array([0., 0., 0., 0.])
     """
-    if np.ndim(x) == 1 and np.ndim(tau) == 1 and len(x) == 4 and len(tau) == 2:
+    if _is_single(x, tau, sizes=(4, 2)):
         return np.array(_forward_dynamics_scalar(*map(float, x), *map(float, tau), params))
     q1, q2, dq1, dq2 = _split(x)
     tau = np.asarray(tau, dtype=float)
@@ -183,6 +201,18 @@ def forward_dynamics(x: ArrayLike, tau: ArrayLike, params) -> NDArray:
     ddq1 = (a3 * rhs1 - m12 * rhs2) * inv_det
     ddq2 = (m11 * rhs2 - m12 * rhs1) * inv_det
     return np.stack(np.broadcast_arrays(dq1, dq2, ddq1, ddq2), -1)
+
+
+def _inverse_dynamics_scalar(q1, q2, dq1, dq2, ddq1, ddq2, params):
+    """Same formulas as :func:`inverse_dynamics` on Python floats (fast path)."""
+    a1, a2, a3, a4, a5 = lumped_coefficients(params)
+    c, s = math.cos(q2), math.sin(q2)
+    s12 = math.sin(q1 + q2)
+    m11, m12 = a1 + 2 * a2 * c, a3 + a2 * c
+    tau1 = (m11 * ddq1 + m12 * ddq2 - a2 * s * (2 * dq1 * dq2 + dq2 * dq2)
+            + params.k1 * dq1 + a4 * math.sin(q1) + a5 * s12)
+    tau2 = m12 * ddq1 + a3 * ddq2 + a2 * s * dq1 * dq1 + params.k2 * dq2 + a5 * s12
+    return tau1, tau2
 
 
 def _forward_dynamics_scalar(q1, q2, dq1, dq2, tau1, tau2, params):
@@ -206,6 +236,8 @@ def premise_variables(x: ArrayLike, params) -> NDArray:
     The signs of z3 and z8 are the corrected ones (see the modelling
     chapter); with them ``A(x) x + B(x) u`` is exactly ``f(x, u)``.
     """
+    if _is_single(x, sizes=(4,)):
+        return np.array(_premise_list(*map(float, x), params, MATH_BACKEND))
     q1, q2, dq1, dq2 = _split(x)
     z = _premise_list(q1, q2, dq1, dq2, params, NUMPY_BACKEND)
     return np.stack(np.broadcast_arrays(*z), -1)

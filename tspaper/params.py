@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields, replace
+from functools import cached_property
 from typing import Any
 
 __all__ = ["RobotParams", "PAPER_PARAMS", "K_DEFAULT", "lumped_coefficients"]
@@ -29,6 +30,12 @@ def lumped_coefficients(p: Any) -> tuple[Any, Any, Any, Any, Any]:
     >>> [round(a, 4) for a in lumped_coefficients(PAPER_PARAMS)]
     [4.2508, 1.125, 0.7503, 80.9325, 22.0725]
     """
+    if isinstance(p, RobotParams):
+        return p.coefficients
+    return _lumped(p)
+
+
+def _lumped(p: Any) -> tuple[Any, Any, Any, Any, Any]:
     a1 = p.m1 * p.r1**2 + p.I1 + p.m2 * p.L1**2 + p.m2 * p.r2**2 + p.I2
     a2 = p.m2 * p.L1 * p.r2
     a3 = p.m2 * p.r2**2 + p.I2
@@ -104,6 +111,11 @@ class RobotParams:
                 raise ValueError(
                     f"{name} must be non-negative, got {getattr(self, name)}"
                 )
+
+    @cached_property
+    def coefficients(self) -> tuple[float, float, float, float, float]:
+        """(a1, a2, a3, a4, a5), computed once."""
+        return _lumped(self)
 
     # Lumped coefficients of eq. (2); see :func:`lumped_coefficients`.
     a1 = property(lambda self: lumped_coefficients(self)[0], doc="m1 r1² + I1 + m2 L1² + m2 r2² + I2.")

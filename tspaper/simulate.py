@@ -1,12 +1,15 @@
-"""Closed-loop simulation of the arm.
+"""Closed-loop simulation of the arm: regulation and sampled-data tracking.
 
-:func:`regulate` integrates a continuous state feedback u(x) with an
-adaptive integrator, for the regulation checks of the LMI chapter. Models
-and controllers are in :mod:`tspaper.dynamics` and :mod:`tspaper.lmi`.
+:func:`regulate` integrates a continuous state feedback with an adaptive
+integrator (LMI chapter). :func:`simulate` runs a digital controller at a
+fixed rate with zero-order hold; between samples the plant, with Stribeck
+stick–slip friction, is integrated by fixed-step RK4. Controllers are in
+:mod:`tspaper.controllers`, friction in :mod:`tspaper.friction`.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Callable
 
@@ -15,8 +18,16 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
 
 from . import dynamics
+from .friction import PAPER_FRICTION, Stribeck
+from .params import PAPER_PARAMS, lumped_coefficients
+from .trajectory import PAPER_PATH, LPath
 
-__all__ = ["Response", "regulate"]
+__all__ = ["Response", "regulate", "SimResult", "simulate", "compare", "table4",
+           "convergence", "RATE", "SUBSTEPS"]
+
+#: Controller sampling rate (Hz) and RK4 plant steps per sample.
+RATE = 1000.0
+SUBSTEPS = 2
 
 
 @dataclass(frozen=True)
@@ -48,3 +59,178 @@ def regulate(control: Callable[[NDArray], NDArray], x0: ArrayLike, t_final: floa
         raise RuntimeError(f"closed-loop integration failed: {sol.message}")
     x = sol.y.T
     return Response(sol.t, x, np.array([control(xi) for xi in x]))
+
+
+@dataclass(frozen=True)
+class SimResult:
+    """A tracking run sampled at the controller rate.
+
+    Attributes
+    ----------
+    t : (N,) ; x, x_d : (N, 4) ; u, friction : (N, 2) ; stuck : (N, 2) bool
+    rmse : dict
+        RMSE of q1, q2 (rad) and dq1, dq2 (rad/s) over the run.
+    peak_torque : float
+        max |u_i| (N m).
+    effort : float
+        ∫ ‖u‖² dt (N² m² s).
+    left_region : bool
+        Whether the state left ``region`` (if one was given).
+    name : str
+    """
+
+    t: NDArray
+    x: NDArray
+    x_d: NDArray
+    u: NDArray
+    friction: NDArray
+    stuck: NDArray
+    rmse: dict
+    peak_torque: float
+    effort: float
+    left_region: bool
+    name: str
+
+    @property
+    def error(self) -> NDArray:
+        return self.x - self.x_d
+
+
+def _plant_step(x, tau1, tau2, tf1, tf2, h, p, coef):
+    """One RK4 step of the arm with torques and friction held (floats)."""
+    f = dynamics._forward_dynamics_scalar
+    a, b = tau1 - tf1, tau2 - tf2
+    q1, q2, w1, w2 = x
+    _, _, k1c, k1d = f(q1, q2, w1, w2, a, b, p)
+    hh = 0.5 * h
+    v1, v2 = w1 + hh * k1c, w2 + hh * k1d
+    _, _, k2c, k2d = f(q1 + hh * w1, q2 + hh * w2, v1, v2, a, b, p)
+    u1, u2 = w1 + hh * k2c, w2 + hh * k2d
+    _, _, k3c, k3d = f(q1 + hh * v1, q2 + hh * v2, u1, u2, a, b, p)
+    s1, s2 = w1 + h * k3c, w2 + h * k3d
+    _, _, k4c, k4d = f(q1 + h * u1, q2 + h * u2, s1, s2, a, b, p)
+    h6 = h / 6
+    return [q1 + h6 * (w1 + 2 * v1 + 2 * u1 + s1), q2 + h6 * (w2 + 2 * v2 + 2 * u2 + s2),
+            w1 + h6 * (k1c + 2 * k2c + 2 * k3c + k4c), w2 + h6 * (k1d + 2 * k2d + 2 * k3d + k4d)]
+
+
+def _friction(x, tau1, tau2, friction: Stribeck, p, coef):
+    """Friction torques and stuck flags at state x (floats)."""
+    a1, a2, a3, a4, a5 = coef
+    q1, q2, dq1, dq2 = x
+    c, s = math.cos(q2), math.sin(q2)
+    s12 = math.sin(q1 + q2)
+    m11, m12 = a1 + 2 * a2 * c, a3 + a2 * c
+    det = m11 * a3 - m12 * m12
+    net1 = tau1 + a2 * s * (2 * dq1 * dq2 + dq2 * dq2) - p.k1 * dq1 - a4 * math.sin(q1) - a5 * s12
+    net2 = tau2 - a2 * s * dq1 * dq1 - p.k2 * dq2 - a5 * s12
+    return friction.torques(dq1, dq2, net1, net2, (a3 / det, -m12 / det, m11 / det))
+
+
+def simulate(controller, *, params=PAPER_PARAMS, path: LPath = PAPER_PATH,
+             friction: Stribeck = PAPER_FRICTION, rate: float = RATE,
+             substeps: int = SUBSTEPS, region=None) -> SimResult:
+    """Run ``controller`` on the arm along ``path`` (sampled data, ZOH).
+
+    Parameters
+    ----------
+    controller : callable
+        ``controller(x, q_d, dq_d, ddq_d, dt) -> u``, with a ``reset()``
+        method and a ``name``; see :mod:`tspaper.controllers`.
+    params : RobotParams
+        The plant (controllers carry their own model).
+    path : LPath
+    friction : Stribeck
+        Dry friction of the plant; :data:`tspaper.friction.NO_FRICTION` for none.
+    rate : float
+        Controller rate (Hz); the torque is held between samples.
+    substeps : int
+        RK4 plant steps per sample. Friction is re-evaluated at each one; a
+        joint found stuck has its rate reset to zero (Karnopp).
+    region : Region, optional
+        Flag the run if the state leaves it.
+
+    Raises
+    ------
+    RuntimeError
+        If the state becomes non-finite (an unstable closed loop).
+    """
+    if rate <= 0 or substeps < 1:
+        raise ValueError("rate must be positive and substeps >= 1")
+    dt = 1.0 / rate
+    n = int(round(path.duration * rate)) + 1
+    t = np.arange(n) * dt
+    ref = path.reference(t, params)
+    xd = ref.x
+    coef = lumped_coefficients(params)
+    h = dt / substeps
+    X = np.empty((n, 4))
+    U = np.empty((n, 2))
+    TF = np.zeros((n, 2))
+    ST = np.zeros((n, 2), bool)
+    controller.reset()
+    x = [float(v) for v in xd[0]]
+    for k in range(n):
+        X[k] = x
+        u = controller(X[k], ref.q[k], ref.dq[k], ref.ddq[k], dt)
+        U[k] = u
+        tau1, tau2 = float(u[0]), float(u[1])
+        if k == n - 1:
+            break
+        for j in range(substeps):
+            tf1, tf2, st1, st2 = _friction(x, tau1, tau2, friction, params, coef)
+            if st1:
+                x[2] = 0.0
+            if st2:
+                x[3] = 0.0
+            if j == 0:
+                TF[k] = tf1, tf2
+                ST[k] = st1, st2
+            x = _plant_step(x, tau1, tau2, tf1, tf2, h, params, coef)
+        if not all(math.isfinite(v) for v in x):
+            raise RuntimeError(f"{getattr(controller, 'name', 'controller')}: state became "
+                               f"non-finite at t = {t[k]:.3f} s (unstable closed loop)")
+    err = X - xd
+    rmse = dict(zip(("q1", "q2", "dq1", "dq2"), np.sqrt(np.mean(err**2, axis=0)).tolist()))
+    left = bool(region is not None and not np.all(region.contains(X)))
+    return SimResult(t, X, xd, U, TF, ST, rmse, float(np.abs(U).max()),
+                     float(np.sum(np.sum(U**2, 1)[:-1]) * dt), left,
+                     getattr(controller, "name", "controller"))
+
+
+def compare(*, params=PAPER_PARAMS, path: LPath = PAPER_PATH,
+            friction: Stribeck = PAPER_FRICTION, rate: float = RATE,
+            substeps: int = SUBSTEPS, controllers=None, design=None,
+            region=None) -> dict[str, SimResult]:
+    """Run every controller on the same plant, path, friction and sampling.
+
+    ``controllers`` maps names to factories (fresh controller per run); by
+    default :func:`tspaper.controllers.standard_controllers`. ``region``
+    defaults to the certified region of the T-S tracking design.
+    """
+    from .controllers import standard_controllers, tracking_design
+
+    if controllers is None:
+        design = tracking_design(params) if design is None else design
+        controllers = standard_controllers(params, design)
+        region = design.region if region is None else region
+    return {name: simulate(make(), params=params, path=path, friction=friction, rate=rate,
+                           substeps=substeps, region=region)
+            for name, make in controllers.items()}
+
+
+def table4(**options) -> dict[str, dict[str, float]]:
+    """RMSEs of the four controllers: {"pid", "ts", "ts_paper", "ct"} -> {"q1", …}.
+
+    Keyword arguments go to :func:`compare`. Deterministic: no randomness
+    enters, so two calls give identical numbers.
+    """
+    return {name: r.rmse for name, r in compare(**options).items()}
+
+
+def convergence(factor: int = 10, **options) -> dict[str, dict[str, float]]:
+    """Relative change of every RMSE when the plant step is refined ``factor``-fold."""
+    base = options.pop("substeps", SUBSTEPS)
+    a = table4(substeps=base, **options)
+    b = table4(substeps=base * factor, **options)
+    return {k: {q: abs(a[k][q] - b[k][q]) / b[k][q] for q in a[k]} for k in a}

@@ -267,11 +267,25 @@ class SectorModel:
 
     def memberships_from_premises(self, z: ArrayLike) -> NDArray:
         """Normalised memberships h_i for premise values ``z``, shape (..., r)."""
+        if np.ndim(z) == 1 and len(self.bounds) <= 4:
+            return self._memberships_single([float(v) for v in z])
         w = self.weights(z)
         h = w[..., 0, :]
         for j in range(1, w.shape[-2]):
             h = (h[..., :, None] * w[..., j, None, :]).reshape(w.shape[:-2] + (-1,))
         return h
+
+    def _memberships_single(self, z: list, rtol: float = 1e-9) -> NDArray:
+        """Float fast path of :meth:`memberships_from_premises` for one state."""
+        h = [1.0]
+        for j, ((lo, hi), v) in enumerate(zip(self.bounds.tolist(), z)):
+            width = hi - lo
+            slack = rtol * max(width, abs(lo), abs(hi), 1e-300)
+            if not (lo - slack <= v <= hi + slack):
+                self.weights(np.asarray(z))  # raises with the premise names
+            w1 = min(max((v - lo) / width, 0.0), 1.0) if width > 0 else 0.5
+            h = [a * b for a in h for b in (1.0 - w1, w1)]
+        return np.array(h)
 
     def memberships(self, x: ArrayLike) -> NDArray:
         """Memberships h_i(x) >= 0 with Σ h_i = 1, shape (..., r).
@@ -714,6 +728,8 @@ def trapezoid_model(params, region: Region = PAPER_REGION,
 
     def zeta(x):
         z = premises(x)
+        if z.ndim == 1:
+            return np.array([z[10], z[9] / half_width(z[10])])
         return np.stack([z[..., 10], z[..., 9] / half_width(z[..., 10])], -1)
 
     def zeta_matrices(zt):
