@@ -6,3 +6,6 @@ chapters:
   - file: tsmodel
   - file: lmi
   - file: simulation
+  - file: conclusions
+  - file: scorecard
+  - file: status

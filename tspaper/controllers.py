@@ -1,7 +1,9 @@
 """Tracking controllers: PID, T-S PDC with feedforward, computed torque.
 
-Each controller maps (x, reference sample, dt) to joint torques and knows
-nothing of the friction. Synthesis of the PDC gains is in
+Each controller is called as ``controller(k, x, ref, dt)``: sample index,
+measured state, the sampled :class:`tspaper.trajectory.Reference`, and the
+sampling period; it returns joint torques and knows nothing of the friction.
+``prepare(ref)`` precomputes what depends on the reference alone. Synthesis of the PDC gains is in
 :mod:`tspaper.lmi`; the closed loop is run by :mod:`tspaper.simulate`.
 """
 
@@ -44,9 +46,12 @@ class PID:
     def reset(self) -> None:
         self.integral = np.zeros(2)
 
-    def __call__(self, x, qd, dqd, ddqd, dt) -> NDArray:
-        e = qd - x[:2]
-        u = self.kp * e + self.ki * self.integral + self.kd * (dqd - x[2:])
+    def prepare(self, ref) -> None:
+        self.reset()
+
+    def __call__(self, k, x, ref, dt) -> NDArray:
+        e = ref.q[k] - x[:2]
+        u = self.kp * e + self.ki * self.integral + self.kd * (ref.dq[k] - x[2:])
         self.integral = self.integral + e * dt
         if self.gravity_compensation:
             u = u + dynamics.gravity_torque(x[:2], self.params)
@@ -61,12 +66,12 @@ class ComputedTorque:
     omega: float = CT_BANDWIDTH
     name: str = "ct"
 
-    def reset(self) -> None:
+    def prepare(self, ref) -> None:
         pass
 
-    def __call__(self, x, qd, dqd, ddqd, dt) -> NDArray:
+    def __call__(self, k, x, ref, dt) -> NDArray:
         kp, kd = self.omega**2, 2 * self.omega
-        v = ddqd + kd * (dqd - x[2:]) + kp * (qd - x[:2])
+        v = ref.ddq[k] + kd * (ref.dq[k] - x[2:]) + kp * (ref.q[k] - x[:2])
         return dynamics.inverse_dynamics(x[:2], x[2:], v, self.params)
 
 
@@ -84,15 +89,18 @@ class PDCTracking:
     memberships: Callable[[NDArray], NDArray]
     name: str = "ts"
 
-    def reset(self) -> None:
-        pass
-
-    def __call__(self, x, qd, dqd, ddqd, dt) -> NDArray:
-        tau_d = dynamics.inverse_dynamics(qd, dqd, ddqd, self.params)
-        grav = dynamics.gravity_torque(x[:2], self.params) - dynamics.gravity_torque(qd, self.params)
+    def prepare(self, ref) -> None:
+        # Feedforward minus the gravity at the reference, for every sample.
+        self._ff = (dynamics.inverse_dynamics(ref.q, ref.dq, ref.ddq, self.params)
+                    - dynamics.gravity_torque(ref.q, self.params))
+        self._xd = ref.x
         r, m, n = self.gains.shape
-        K = (self.memberships(x) @ self.gains.reshape(r, m * n)).reshape(m, n)
-        return tau_d + grav - K @ (x - np.concatenate([qd, dqd]))
+        self._flat = self.gains.reshape(r, m * n)
+
+    def __call__(self, k, x, ref, dt) -> NDArray:
+        m, n = self.gains.shape[1:]
+        K = (self.memberships(x) @ self._flat).reshape(m, n)
+        return self._ff[k] + dynamics.gravity_torque(x[:2], self.params) - K @ (x - self._xd[k])
 
 
 def tracking_design(params, alpha: float = TRACKING_ALPHA,

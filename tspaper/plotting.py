@@ -10,7 +10,8 @@ import numpy as np
 
 from .kinematics import elbow_position, tip_position
 
-__all__ = ["draw_arm", "ellipse_projection", "animate_arms"]
+__all__ = ["draw_arm", "ellipse_projection", "animate_arms", "figure_path", "figure_rmse",
+           "figure_joints", "paper_figures", "JOINT_FIGURES"]
 
 
 def draw_arm(ax, q, params, *, color="C0", label=None, frame=True):
@@ -88,3 +89,83 @@ def animate_arms(results: dict, params, path_xy, frames: int = 60, dpi: int = 60
     anim = FuncAnimation(fig, update, frames=frames, interval=100, blit=True)
     plt.close(fig)
     return anim
+
+
+def figure_path(runs: dict, params):
+    """Twin of the paper's Fig. 2: the tip path, desired and per controller."""
+    import matplotlib.pyplot as plt
+
+    first = next(iter(runs.values()))
+    ref = tip_position(first.x_d[:, :2], params)
+    fig, ax = plt.subplots(figsize=(5, 4.5))
+    ax.plot(ref[:, 0], ref[:, 1], "k--", lw=2, label="desired")
+    for name, r in runs.items():
+        xy = tip_position(r.x[:, :2], params)
+        ax.plot(xy[:, 0], xy[:, 1], label=name)
+    ax.set_xlim(0.2, 0.5)
+    ax.set_ylim(0.7, 0.45)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m), along gravity")
+    ax.legend(fontsize=8)
+    return fig
+
+
+def figure_rmse(runs: dict, published: dict):
+    """Twins of Figs. 3 and 4: RMSE bars per controller, the paper's T-S in grey."""
+    import matplotlib.pyplot as plt
+
+    names = list(runs)
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.4))
+    width = 0.8 / (len(names) + 1)
+    for ax, keys, unit, title in ((axes[0], ("q1", "q2"), "rad", "Fig. 3: joint angles"),
+                                  (axes[1], ("dq1", "dq2"), "rad/s", "Fig. 4: joint velocities")):
+        for j, k in enumerate(keys):
+            ax.bar(j - 0.4 + width / 2, published["ts"][k], width, color="k", alpha=0.35,
+                   label="paper T-S" if j == 0 else None)
+            for i, n in enumerate(names):
+                ax.bar(j - 0.4 + width * (i + 1.5), runs[n].rmse[k], width, color=f"C{i}",
+                       label=n if j == 0 else None)
+        ax.set_xticks([0, 1], keys)
+        ax.set_yscale("log")
+        ax.set_ylabel(f"RMSE ({unit})")
+        ax.set_title(title)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def figure_joints(runs: dict, col: int, error: bool, ylabel: str, fig_numbers):
+    """Twins of Figs. 5–12: joints ``col``, ``col + 1`` (or their errors) over time."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
+    first = next(iter(runs.values()))
+    for j, ax in enumerate(axes):
+        k = col + j
+        if not error:
+            ax.plot(first.t, first.x_d[:, k], "k--", lw=2, label="reference")
+        for name, r in runs.items():
+            ax.plot(r.t, (r.x - r.x_d)[:, k] if error else r.x[:, k], label=name)
+        ax.set_ylabel(ylabel.format(j + 1))
+        ax.set_title(f"Fig. {fig_numbers[j]}", fontsize=9)
+    axes[0].legend(fontsize=7, ncol=3)
+    axes[1].set_xlabel("t (s)")
+    fig.tight_layout()
+    return fig
+
+
+#: The joint figures of the paper: (glue name, (col, error, ylabel, numbers)).
+JOINT_FIGURES = (
+    ("fig56", (0, False, "$q_{}$ (rad)", (5, 6))),
+    ("fig78", (0, True, "error $q_{}$ (rad)", (7, 8))),
+    ("fig910", (2, False, "$\\dot q_{}$ (rad/s)", (9, 10))),
+    ("fig1112", (2, True, "error $\\dot q_{}$ (rad/s)", (11, 12))),
+)
+
+
+def paper_figures(runs: dict, params, published: dict) -> dict:
+    """Every reproduced figure of section 5, keyed fig2, fig34, fig56, …"""
+    figs = {"fig2": figure_path(runs, params), "fig34": figure_rmse(runs, published)}
+    for name, args in JOINT_FIGURES:
+        figs[name] = figure_joints(runs, *args)
+    return figs

@@ -27,7 +27,7 @@ __all__ = ["Response", "regulate", "SimResult", "simulate", "compare", "table4",
 
 #: Controller sampling rate (Hz) and RK4 plant steps per sample.
 RATE = 1000.0
-SUBSTEPS = 2
+SUBSTEPS = 1
 
 
 @dataclass(frozen=True)
@@ -135,8 +135,8 @@ def simulate(controller, *, params=PAPER_PARAMS, path: LPath = PAPER_PATH,
     Parameters
     ----------
     controller : callable
-        ``controller(x, q_d, dq_d, ddq_d, dt) -> u``, with a ``reset()``
-        method and a ``name``; see :mod:`tspaper.controllers`.
+        ``controller(k, x, ref, dt) -> u`` with a ``prepare(ref)`` method and
+        a ``name``; see :mod:`tspaper.controllers`.
     params : RobotParams
         The plant (controllers carry their own model).
     path : LPath
@@ -168,11 +168,11 @@ def simulate(controller, *, params=PAPER_PARAMS, path: LPath = PAPER_PATH,
     U = np.empty((n, 2))
     TF = np.zeros((n, 2))
     ST = np.zeros((n, 2), bool)
-    controller.reset()
+    controller.prepare(ref)
     x = [float(v) for v in xd[0]]
     for k in range(n):
         X[k] = x
-        u = controller(X[k], ref.q[k], ref.dq[k], ref.ddq[k], dt)
+        u = controller(k, X[k], ref, dt)
         U[k] = u
         tau1, tau2 = float(u[0]), float(u[1])
         if k == n - 1:

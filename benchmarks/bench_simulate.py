@@ -1,0 +1,40 @@
+"""Time one closed-loop run per controller, and table4().
+
+Run: python benchmarks/bench_simulate.py
+"""
+
+import time
+import warnings
+
+from tspaper import PAPER_PARAMS as P
+from tspaper import controllers, simulate
+from tspaper.trajectory import PAPER_PATH
+
+warnings.filterwarnings("ignore", message="Solution may be inaccurate")
+
+
+def best(fn, repeat=3):
+    out = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        out = min(out, time.perf_counter() - t0)
+    return out
+
+
+def main():
+    design = controllers.tracking_design(P)
+    factories = controllers.standard_controllers(P, design)
+    T = PAPER_PATH.duration
+    for name, make in factories.items():
+        t = best(lambda: simulate.simulate(make()))
+        print(f"{name:9s}: {t:6.3f} s for a {T:.0f} s run ({T / t:5.1f}x real time, "
+              f"{t * 10 / T:5.3f} s per 10 s)")
+    t = best(lambda: simulate.table4(design=design))
+    print(f"table4 (4 controllers, design given): {t:6.3f} s")
+    t = best(lambda: simulate.table4(), 1)
+    print(f"table4 (including the LMI design):    {t:6.3f} s")
+
+
+if __name__ == "__main__":
+    main()

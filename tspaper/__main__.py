@@ -1,0 +1,101 @@
+"""Command line: ``python -m tspaper reproduce --out DIR``.
+
+Recomputes every item of the reproduction scorecard outside the book, with
+the same code the book runs (:mod:`tspaper.claims`), and writes
+``DIR/results.json`` and the figures.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from collections import Counter
+from pathlib import Path
+
+import numpy as np
+
+
+def _jsonable(v):
+    if isinstance(v, dict):
+        return {str(k): _jsonable(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_jsonable(x) for x in v]
+    if isinstance(v, (np.floating, np.integer, np.bool_)):
+        return v.item()
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    return v
+
+
+class _Progress:
+    """A text progress bar on stderr."""
+
+    def __init__(self, stages: int):
+        self.stages, self.done, self.t0 = stages, 0, time.perf_counter()
+
+    def __call__(self, label: str) -> None:
+        width = 30
+        filled = width * self.done // self.stages
+        bar = "#" * filled + "-" * (width - filled)
+        print(f"\r[{bar}] {self.done}/{self.stages} {label:<34}", end="", file=sys.stderr,
+              flush=True)
+        self.done += 1
+
+    def finish(self) -> None:
+        print(f"\r[{'#' * 30}] {self.stages}/{self.stages} done in "
+              f"{time.perf_counter() - self.t0:.1f} s{' ' * 20}", file=sys.stderr)
+
+
+def reproduce(out: Path) -> dict:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from . import claims, paper
+    from .params import PAPER_PARAMS
+    from .plotting import paper_figures
+
+    out.mkdir(parents=True, exist_ok=True)
+    progress = _Progress(5)
+    computed = claims.compute(progress)
+    progress("figures")
+    runs = computed.pop("_runs")
+    figs = paper_figures(runs, PAPER_PARAMS, paper.TABLE4)
+    files = []
+    for name, fig in figs.items():
+        path = out / f"{name}.png"
+        fig.savefig(path, dpi=100)
+        plt.close(fig)
+        files.append(path.name)
+    rows = claims.scorecard(computed)
+    progress.finish()
+    results = {
+        "claims": [vars(r) for r in rows],
+        "values": _jsonable({k: v for k, v in computed.items()}),
+        "figures": files,
+    }
+    (out / "results.json").write_text(json.dumps(results, indent=2))
+    counts = Counter(r.verdict for r in rows)
+    print(f"{len(rows)} published items: " + ", ".join(f"{n} {v}" for v, n in counts.items()))
+    for r in rows:
+        print(f"  {r.verdict:28s} {r.item}")
+    print(f"wrote {out / 'results.json'} and {len(files)} figures")
+    return results
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m tspaper")
+    sub = parser.add_subparsers(dest="command", required=True)
+    rep = sub.add_parser("reproduce", help="recompute every table and figure of the scorecard")
+    rep.add_argument("--out", type=Path, required=True, help="output directory")
+    args = parser.parse_args(argv)
+    if args.command == "reproduce":
+        reproduce(args.out)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

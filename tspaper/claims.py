@@ -1,0 +1,217 @@
+"""The reproduction scorecard: published items, our values, verdicts.
+
+The registry ``data/claims.yaml`` lists every published item with where it
+is and how to compare it; :func:`compute` recomputes our value of each from
+the package (the one code path shared by the book and ``python -m tspaper
+reproduce``); :func:`scorecard` turns both into verdicts.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+from importlib import resources
+from typing import Callable
+
+import numpy as np
+
+from . import paper
+
+__all__ = ["load_registry", "compute", "scorecard", "Verdict", "VERDICTS"]
+
+VERDICTS = ("reproduced", "reproduced within tolerance", "differs", "not reproducible",
+            "paper inconsistent")
+
+
+def load_registry() -> list[dict]:
+    """The claims registry, as a list of dicts (see ``data/claims.yaml``)."""
+    import yaml
+
+    text = resources.files("tspaper").joinpath("data/claims.yaml").read_text()
+    return yaml.safe_load(text)
+
+
+def _published(entry: dict):
+    if "published_from" in entry:
+        table = getattr(paper, entry["published_from"])
+        if isinstance(table, dict):
+            return [[table[c][q] for q in ("q1", "q2", "dq1", "dq2")] for c in ("ts", "pid")]
+        return np.asarray(table).tolist()
+    return entry.get("published")
+
+
+def compute(progress: Callable[[str], None] | None = None) -> dict[str, object]:
+    """Our value of every claim in the registry, keyed by claim id.
+
+    Numbers are plain floats and lists, so that the result is JSON-ready.
+    ``progress`` is called with a label before each stage.
+    """
+    from . import dynamics, kinematics, lmi, simulate, symbolic, tsmodel
+    from .controllers import tracking_design
+    from .params import PAPER_PARAMS as P
+
+    step = progress or (lambda _label: None)
+    out: dict[str, object] = {}
+    warnings.filterwarnings("ignore", message="Solution may be inaccurate")
+
+    step("symbolic proofs")
+    out["eq2"] = bool(symbolic.prove_eq2())
+    rows = symbolic.corrections_table()
+    out["state_space"] = not any(r["printed_residual"] > 1e-3 for r in rows)
+
+    step("premise bounds and T-S models")
+    region = tsmodel.PAPER_REGION
+    bounds = tsmodel.premise_bounds(P, region)
+    out["table1"] = bounds[:, ::-1].tolist()            # printed order: max, min
+    m_paper = tsmodel.paper_reduced_model(P, region, "paper", bounds)
+    lo, hi = m_paper.bounds[:, 0], m_paper.bounds[:, 1]
+    order = [(lo, lo, lo), (lo, lo, hi), (lo, hi, lo), (lo, hi, hi),
+             (hi, lo, lo), (hi, lo, hi), (hi, hi, lo), (hi, hi, hi)]
+    expect = np.array([[o[j][j] for j in range(3)] for o in order])
+    out["table2"] = bool(np.allclose(m_paper.vertex_premises, expect))
+    out["table3"] = any(tsmodel.membership_pairing(m_paper, paper.TABLE3, (c,) * 3)["consistent"]
+                        for c in (0, 1))
+    full = tsmodel.full_model(P, region, bounds)
+    xs = region.sample(10_000, seed=7)
+    err = np.abs(full.blend(xs)[0] - dynamics.state_matrices(xs, P)[0]).max()
+    out["exact_ts"] = bool(err < 1e-10)
+    out["eq21_covers"] = bool(np.all(tsmodel.coverage(m_paper, xs[:2000])["covered"]))
+
+    step("Theorem 1 and the printed gains")
+    solvable = False
+    for form in ("paper", "rigorous"):
+        m = tsmodel.paper_reduced_model(P, region, form, bounds)
+        try:
+            lmi.design_pdc(m.vertices(), 0.0, uncertainty=m.uncertainty, diagnose=False)
+            solvable = True
+        except lmi.InfeasibleLMI:
+            pass
+    out["theorem1"] = solvable
+    out["P_posdef"] = bool(np.all(np.linalg.eigvalsh(paper.P_PRINTED) > 0))
+    worst, _ = lmi.best_margin(m_paper.vertices(), paper.P_PRINTED, paper.F_PRINTED, 0.0,
+                               m_paper.uncertainty)
+    out["PF_satisfy"] = bool(worst < 0)
+    out["stability_disturbed"] = _certificate_survives_friction(P)
+
+    step("tracking simulations")
+    design = tracking_design(P)
+    runs = simulate.compare(design=design)
+    out["table4"] = [[runs[c].rmse[q] for q in ("q1", "q2", "dq1", "dq2")] for c in ("ts", "pid")]
+    ts, pid = runs["ts"].rmse, runs["pid"].rmse
+    out["ts_beats_pid"] = bool(ts["q1"] < pid["q1"] and ts["q2"] < pid["q2"])
+    dev = {k: np.linalg.norm(kinematics.tip_position(r.x[:, :2], P)
+                             - kinematics.tip_position(r.x_d[:, :2], P), axis=1).max()
+           for k, r in runs.items()}
+    out["path_coincides"] = bool(dev["ts"] < 0.1 * dev["pid"])
+    ratios = [pid[q] / ts[q] for q in ("dq1", "dq2")]
+    out["velocity_similar"] = bool(all(0.5 <= r <= 2.0 for r in ratios))
+    out["text_pid_q1"] = None        # the paper's two versions are compared
+    out["fig4_labels"] = None
+    out["_details"] = {"tip_deviation_m": dev, "velocity_rmse_ratio_pid_ts": ratios,
+                       "printed_gains_worst_eig": worst, "full_model_error": float(err),
+                       "rmse": {k: r.rmse for k, r in runs.items()}}
+    out["_runs"] = runs
+    for e in load_registry():
+        if e["kind"] == "figure":
+            out[e["id"]] = f"reproduced twin in {e['chapter']}"
+    return out
+
+
+def _certificate_survives_friction(params, samples: int = 2000) -> bool:
+    """Does V' + 2αV < 0 of the certified regulator hold with dry friction?
+
+    Tested at small states with moving joints, where the constant Coulomb
+    torque dominates the quadratic terms the LMIs bound.
+    """
+    from . import dynamics, lmi
+    from .friction import PAPER_FRICTION as fr
+
+    design = lmi.certified_design(params)
+    x = lmi.CERTIFIED_REGION.sample(samples, seed=3) * 1e-3
+    tf = np.vectorize(fr.slip_torque)(x[:, 2:])
+    u = design.control(x) - tf
+    fx = dynamics.forward_dynamics(x, u, params)
+    v = lmi.lyapunov_derivative_check(design, lambda _: fx, x)
+    return bool(np.all(v < 0))
+
+
+@dataclass(frozen=True)
+class Verdict:
+    id: str
+    item: str
+    where: str
+    published: str
+    ours: str
+    verdict: str
+    reason: str
+    chapter: str
+
+
+def _fmt(v) -> str:
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    if isinstance(v, (list, tuple, np.ndarray)):
+        arr = np.asarray(v, dtype=float)
+        return np.array2string(arr, precision=3, separator=", ", max_line_width=200)
+    return "—" if v is None else str(v)
+
+
+def _verdict_of(entry: dict, ours, done: dict[str, str]) -> tuple[str, str]:
+    kind = entry["kind"]
+    pub = _published(entry)
+    if kind == "value":
+        a, b = np.asarray(ours, float), np.asarray(pub, float)
+        rel = float(np.max(np.abs(a - b) / np.abs(b)))
+        v = ("reproduced" if rel <= 1e-3 else
+             "reproduced within tolerance" if rel <= entry["tol"] else "differs")
+        return v, f"largest relative difference {rel:.3g}"
+    if kind == "mantissa":
+        a, m = np.asarray(ours, float), np.asarray(pub, float)
+        with np.errstate(divide="ignore"):
+            k = np.round(np.log10(np.abs(a) / np.abs(m)))
+        factor = np.where(np.isfinite(k), a / (m * 10.0 ** np.nan_to_num(k)), 0.0)
+        ok = np.abs(factor - 1) <= entry["tol"]
+        v = "reproduced within tolerance" if ok.all() else "differs"
+        return v, f"{int(ok.sum())} of {ok.size} within {entry['tol']:.0%} for any power of ten"
+    if kind == "consistent":
+        a, b = np.asarray(pub, float), np.asarray(entry["also"], float)
+        rel = float(np.max(np.abs(a - b) / np.abs(b)))
+        return ("reproduced" if rel <= entry["tol"] else "paper inconsistent",
+                f"the two printed versions differ by {rel:.3g} (relative)")
+    if kind == "solvable":
+        return ("reproduced" if ours else "not reproducible",
+                "feasible" if ours else "LMIs infeasible on the paper's model at alpha = 0")
+    if kind == "claim":
+        if ours:
+            return "reproduced", "the statement holds in our computation"
+        return entry.get("if_false", "differs"), "the statement fails in our computation"
+    if kind == "figure":
+        return done[entry["depends_on"]], f"follows {entry['depends_on']}"
+    raise ValueError(f"unknown claim kind {kind!r} in {entry['id']}")
+
+
+def scorecard(computed: dict | None = None) -> list[Verdict]:
+    """Verdicts for every registry entry (computing our values if not given).
+
+    Raises
+    ------
+    KeyError
+        If a claim in the registry has no computed value.
+    """
+    computed = compute() if computed is None else computed
+    done: dict[str, str] = {}
+    rows = []
+    for e in load_registry():
+        if e["id"] not in computed:
+            raise KeyError(f"claim {e['id']!r} has no computed value")
+        ours = computed[e["id"]]
+        verdict, detail = _verdict_of(e, ours, done)
+        done[e["id"]] = verdict
+        pub = _published(e)
+        if e["kind"] == "consistent":
+            pub = f"{_fmt(pub)} vs {_fmt(e['also'])}"
+        rows.append(Verdict(e["id"], e["item"], e["where"], _fmt(pub), _fmt(ours), verdict,
+                            f"{e.get('why', '')}; {detail}".strip("; "), e["chapter"]))
+    return rows

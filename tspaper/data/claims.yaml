@@ -1,0 +1,167 @@
+# The paper's published items: where they are, what they say, and how our
+# value is compared. Values computed by tspaper.claims.compute(); verdicts by
+# tspaper.claims.verdict(). Kinds:
+#   value       published numbers vs ours, relative tolerance `tol`
+#   mantissa    published mantissas (exponent unreadable) vs ours, `tol`
+#   consistent  two published versions of one number (`published`, `also`)
+#   claim       a statement; ours is a boolean test of it (`if_false`: the
+#               verdict when it fails, "differs" by default)
+#   solvable    the paper reports a solution; ours: does one exist?
+#   figure      a reproduced twin; verdict of the item it `depends_on`
+# `published_from` names a table in tspaper.paper (the one copy of it).
+- id: table1
+  item: Table 1, premise bounds
+  where: section 4, Table 1
+  chapter: tsmodel
+  kind: mantissa
+  published_from: TABLE1_MANTISSAS
+  tol: 0.05
+  why: the printed z11 < 0 is impossible (det M > 0); pattern explained by the "2 cos q2" typo on a grid
+- id: table2
+  item: Table 2, vertex order
+  where: section 4, Table 2
+  chapter: tsmodel
+  kind: claim
+  published: vertices ordered (z5, z10, z11) min before max
+  why: our vertex order is built to match
+- id: table3
+  item: Table 3, memberships pair with Table 2
+  where: section 4, Table 3
+  chapter: tsmodel
+  kind: claim
+  published: h_i weights vertex A_i
+  why: pairs only with mixed weight definitions; inconsistent with eqs. (6) and section 4
+  if_false: paper inconsistent
+- id: eq2
+  item: Eq. (2), equations of motion
+  where: section 2, eq. (2)
+  chapter: model
+  kind: claim
+  published: eq. (2) with a1..a5 as printed
+  why: proven symbolically against our Euler-Lagrange derivation
+- id: state_space
+  item: A(x), B(x) with z1..z11 as printed
+  where: section 2
+  chapter: model
+  kind: claim
+  published: x' = A(x) x + B(x) u with the printed z1..z11
+  why: signs of z3, z8 and "2 cos q2" must be corrected
+- id: exact_ts
+  item: Exact 2048-rule T-S model
+  where: section 4
+  chapter: tsmodel
+  kind: claim
+  published: the 2048-rule model represents the arm exactly in the workspace
+  why: max reconstruction error at 10 000 states is rounding
+- id: eq21_covers
+  item: Eq. (21), uncertainty bounds the neglected terms
+  where: section 4, eq. (21)
+  chapter: tsmodel
+  kind: claim
+  published: DeltaA = H_a Delta W_a covers A(x) - sum h_i A_i
+  why: one scalar per row cannot represent independent premise errors
+- id: theorem1
+  item: Theorem 1 feasible on the 8-rule model
+  where: section 3.3 and section 5
+  chapter: lmi
+  kind: solvable
+  why: two vertex input matrices are indefinite; their hull contains singular ones
+- id: P_posdef
+  item: P positive definite
+  where: section 5, P
+  chapter: lmi
+  kind: claim
+  published: P = P^T > 0
+  why: eigenvalues of the printed P
+- id: PF_satisfy
+  item: P and F1..F8 satisfy Theorem 1
+  where: section 5, P and F1..F8
+  chapter: lmi
+  kind: claim
+  published: the printed P, F solve the LMIs
+  why: largest block eigenvalue positive on our model for every multiplier
+- id: table4
+  item: Table 4, RMSE (T-S, PID)
+  where: section 5, Table 4
+  chapter: simulation
+  kind: value
+  published_from: TABLE4
+  tol: 0.5
+  why: timing, friction, PID form and T-S tracking law are not given
+- id: text_pid_q1
+  item: PID q1 RMSE in the text vs Table 4
+  where: section 5, text
+  chapter: simulation
+  kind: consistent
+  published: 0.011
+  also: 0.0011
+  tol: 0.01
+  why: the text and Table 4 differ by a factor of ten
+- id: fig4_labels
+  item: Fig. 4 labels vs Table 4
+  where: section 5, Fig. 4
+  chapter: simulation
+  kind: consistent
+  published: [0.024, 0.033, 0.073]
+  also: [0.0024, 0.0033, 0.0073]
+  tol: 0.01
+  why: the bar labels and Table 4 differ by a factor of ten
+- id: ts_beats_pid
+  item: T-S tracks better than PID (angles)
+  where: abstract, sections 5 and 6
+  chapter: simulation
+  kind: claim
+  published: joint-angle RMSE much smaller with T-S
+  why: holds against the plain PID; computed torque does as well
+- id: path_coincides
+  item: T-S path nearly coincides with the reference, PID deviates
+  where: section 5, Fig. 2
+  chapter: simulation
+  kind: claim
+  published: T-S tip error far below PID's
+  why: largest tip deviation of T-S below a tenth of PID's
+- id: velocity_similar
+  item: Velocity RMSE similar for both controllers
+  where: section 5, Figs. 9-12
+  chapter: simulation
+  kind: claim
+  published: velocity RMSEs of T-S and PID within a factor of two
+  why: ratio of velocity RMSEs
+- id: stability_disturbed
+  item: Stability guaranteed with the friction disturbance
+  where: abstract and section 6
+  chapter: lmi
+  kind: claim
+  published: LMI certificate covers the disturbed arm
+  why: with Stribeck friction added, V' + 2 alpha V > 0 at small states of the certified loop
+  if_false: not reproducible
+- id: fig2
+  item: Fig. 2, Cartesian path
+  where: section 5
+  chapter: simulation
+  kind: figure
+  depends_on: path_coincides
+- id: fig3
+  item: Fig. 3, RMSE of joint angles
+  where: section 5
+  chapter: simulation
+  kind: figure
+  depends_on: table4
+- id: fig4
+  item: Fig. 4, RMSE of joint velocities
+  where: section 5
+  chapter: simulation
+  kind: figure
+  depends_on: fig4_labels
+- id: fig5_8
+  item: Figs. 5-8, joint angles and errors
+  where: section 5
+  chapter: simulation
+  kind: figure
+  depends_on: ts_beats_pid
+- id: fig9_12
+  item: Figs. 9-12, joint velocities and errors
+  where: section 5
+  chapter: simulation
+  kind: figure
+  depends_on: velocity_similar
