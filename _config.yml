@@ -29,6 +29,8 @@ launch_buttons:
   notebook_interface: classic
 
 sphinx:
+  local_extensions:
+    tspaper_cache: book/_ext
   config:
     nb_execution_raise_on_error: true
     nb_merge_streams: true
@@ -37,4 +39,6 @@ sphinx:
     math_eqref_format: "Eq. {number}"
     bibtex_reference_style: author_year
     html_show_copyright: false
-    suppress_warnings: []
+    suppress_warnings:
+      # myst-nb reports glued figures/tables as "mime type" choices it made.
+      - mystnb.unknown_mime_type
