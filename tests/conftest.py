@@ -18,3 +18,9 @@ def params():
 @pytest.fixture(scope="session")
 def rng():
     return np.random.default_rng(20261213)
+
+
+@pytest.fixture(scope="session")
+def built_book(tmp_path_factory):
+    from .book_build import build
+    return build(tmp_path_factory.mktemp("book"))

@@ -1,33 +1,22 @@
-"""Execute every chapter of the book, and build the book.
+"""Build the book with every chapter executed afresh, and check the result.
 
-Stored outputs are never trusted: each chapter is converted from its MyST
-source and executed afresh. Marked ``notebooks``; ``pytest -m "not
-notebooks"`` runs the fast suite alone.
+One forced build (``jupyter-book build -W -n --keep-going book/``) executes
+every chapter; a failing cell or any Sphinx warning fails it. Stored outputs
+are never trusted. Marked ``notebooks``; ``pytest -m "not notebooks"`` runs
+the fast suite alone.
 """
 
 from __future__ import annotations
 
-import os
-import shutil
-import subprocess
-import sys
+import json
 from pathlib import Path
 
 import pytest
 import yaml
 
-ROOT = Path(__file__).resolve().parents[1]
-BOOK = ROOT / "book"
+from .book_build import BOOK, ROOT, chapters
 
-pytestmark = pytest.mark.notebooks
-
-
-def _chapters() -> list[str]:
-    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
-    files = [toc["root"]]
-    for entry in toc.get("chapters", []):
-        files.append(entry["file"])
-    return files
+pytestmark = [pytest.mark.notebooks, pytest.mark.xdist_group("book")]
 
 
 def test_toc_symlink_points_to_the_top_level_toc():
@@ -35,34 +24,32 @@ def test_toc_symlink_points_to_the_top_level_toc():
     assert link.is_symlink() and link.resolve() == (ROOT / "_toc.yml").resolve()
 
 
-@pytest.mark.parametrize("chapter", _chapters())
-def test_chapter_executes_without_error(chapter, tmp_path):
-    import jupytext
-    from nbclient import NotebookClient
-
-    nb = jupytext.read(BOOK / f"{chapter}.md")
-    client = NotebookClient(nb, timeout=600, kernel_name="python3",
-                            resources={"metadata": {"path": str(BOOK)}})
-    client.execute()  # raises CellExecutionError on the first failing cell
+# ipykernel 7 logs this for every kernel it starts on a local TCP socket; it
+# is the kernel's own message, not the book's, and harmless on localhost.
+KERNEL_NOTICE = "Kernel is running over TCP without encryption"
 
 
-def test_book_builds(tmp_path):
-    """``jupyter-book build book/`` from the repository root, forced execution."""
-    exe = shutil.which("jupyter-book") or str(Path(sys.executable).with_name("jupyter-book"))
-    out = tmp_path / "build"
-    cmd = [exe, "build", "book/", "--path-output", str(out), "--all"]
-    env = dict(os.environ)
-    # Force execution: the jupyter-cache key ignores the package sources.
-    cmd += ["--config", str(_forced_config(tmp_path))]
-    proc = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True)
-    assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-4000:]
-    assert (out / "_build" / "html" / "model.html").exists()
+def test_book_builds_without_warnings(built_book):
+    assert built_book.returncode == 0, built_book.log[-6000:]
+    warnings = [line for line in built_book.log.splitlines()
+                if "WARNING" in line and KERNEL_NOTICE not in line]
+    assert not warnings, "\n".join(warnings[:20])
 
 
-def _forced_config(tmp_path: Path) -> Path:
+@pytest.mark.parametrize("chapter", chapters())
+def test_chapter_was_executed_without_error(built_book, chapter):
+    source = (BOOK / f"{chapter}.md").read_text()
+    if "code-cell" not in source:
+        pytest.skip(f"{chapter} has no code cells: nothing to execute")
+    nb = json.loads((built_book.html.parent / "jupyter_execute" / f"{chapter}.ipynb").read_text())
+    code = [c for c in nb["cells"] if c["cell_type"] == "code"]
+    assert code, f"{chapter}: no code cells in the executed notebook"
+    errors = [o for c in code for o in c.get("outputs", []) if o.get("output_type") == "error"]
+    assert not errors
+    assert all(c.get("execution_count") for c in code), f"{chapter}: a cell did not run"
+
+
+def test_config_forces_what_the_issue_asks(built_book):
     cfg = yaml.safe_load((ROOT / "_config.yml").read_text())
-    cfg["execute"]["execute_notebooks"] = "force"
-    cfg["bibtex_bibfiles"] = [str(BOOK / f) for f in cfg["bibtex_bibfiles"]]
-    path = tmp_path / "_config.yml"
-    path.write_text(yaml.safe_dump(cfg))
-    return path
+    assert cfg["execute"]["execute_notebooks"] == "cache"
+    assert cfg["sphinx"]["config"]["nb_execution_raise_on_error"] is True

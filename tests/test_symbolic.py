@@ -55,3 +55,13 @@ def test_potential_has_its_minimum_hanging_down():
     assert sp.simplify(P.diff(S.q1).subs({S.q1: 0, S.q2: 0})) == 0
     hess = sp.hessian(P, (S.q1, S.q2)).subs({S.q1: 0, S.q2: 0})
     assert all(sp.simplify(v) > 0 for v in (hess[0, 0], hess.det()))
+
+
+def test_numeric_printed_premises_are_finite_at_zero_angles(params):
+    f = s.numeric_premises(s.printed_premises(sinc=sp.sinc), params)
+    z = f(np.array([[0.0, 0.0, 1.0, 1.0], [0.0, -1.0, 0.0, 2.0]]))
+    assert np.all(np.isfinite(z))
+    # Away from zero and from the printed singularity it equals the written-out form.
+    g = s.numeric_premises(s.printed_premises(), params)
+    x = np.array([[0.3, -1.2, 2.0, 0.5]])
+    assert np.allclose(f(x), g(x), rtol=1e-12)

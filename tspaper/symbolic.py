@@ -156,10 +156,15 @@ def paper_eq2() -> sp.Matrix:
     return sp.Matrix([tau1, tau2])
 
 
-def premise_expressions() -> list[sp.Expr]:
-    """z1…z11 (corrected), from the very kernel :mod:`tspaper.dynamics` runs."""
+def premise_expressions(sinc=None) -> list[sp.Expr]:
+    """z1…z11 (corrected), from the very kernel :mod:`tspaper.dynamics` runs.
+
+    ``sinc`` builds sin(v)/v; the default writes it out for the proofs, and
+    ``sympy.sinc`` keeps it whole, so that lambdified code is finite at 0.
+    """
     S = SYMBOLS
-    return dynamics._premise_list(S.q1, S.q2, S.dq1, S.dq2, S, SYMPY_BACKEND)
+    backend = SYMPY_BACKEND if sinc is None else SimpleNamespace(sin=sp.sin, cos=sp.cos, sinc=sinc)
+    return dynamics._premise_list(S.q1, S.q2, S.dq1, S.dq2, S, backend)
 
 
 def state_matrices_in_z() -> tuple[sp.Matrix, sp.Matrix]:
@@ -211,7 +216,7 @@ def witness_value(residual: sp.Matrix, digits: int = 30) -> float:
     return float(max(abs(sp.N(e.subs(point), digits)) for e in residual))
 
 
-def printed_premise_variants() -> dict[str, dict[str, sp.Expr]]:
+def printed_premise_variants(sinc=None) -> dict[str, dict[str, sp.Expr]]:
     """The readings of the printed z's that differ from the corrected ones.
 
     Returns a mapping ``name -> {"printed": expr, "corrected": expr,
@@ -221,10 +226,11 @@ def printed_premise_variants() -> dict[str, dict[str, sp.Expr]]:
     S = SYMBOLS
     a1, a2, a3, a4, a5 = lumped_coefficients(S)
     c, s = sp.cos(S.q2), sp.sin(S.q2)
-    z = premise_expressions()
+    z = premise_expressions(sinc)
     z11 = z[10]
-    s1 = sp.sin(S.q1) / S.q1
-    s12 = sp.sin(S.q1 + S.q2) / (S.q1 + S.q2)
+    sinc = SYMPY_BACKEND.sinc if sinc is None else sinc
+    s1 = sinc(S.q1)
+    s12 = sinc(S.q1 + S.q2)
     # The OCR prints "(a3 + 2 cos q2)" where the mass matrix has a3 + a2 cos q2.
     z11_two = 1 / ((a1 + 2 * a2 * c) * a3 - (a3 + a2 * c) * (a3 + 2 * c))
     return {
@@ -247,15 +253,15 @@ def printed_premise_variants() -> dict[str, dict[str, sp.Expr]]:
     }
 
 
-def printed_premises() -> list[sp.Expr]:
+def printed_premises(sinc=None) -> list[sp.Expr]:
     """z1…z11 as the OCR prints them, each built on the printed z11.
 
     This is the "as printed" reading: signs of z3 and z8 as printed and
-    "2 cos q2" wherever the OCR shows it.
+    "2 cos q2" wherever the OCR shows it. ``sinc`` as in
+    :func:`premise_expressions`.
     """
-    S = SYMBOLS
-    z = premise_expressions()
-    variants = printed_premise_variants()
+    z = premise_expressions(sinc)
+    variants = printed_premise_variants(sinc)
     z11_true, z11_printed = z[10], variants["z11"]["printed"]
     out = []
     for k, zk in enumerate(z, start=1):
@@ -265,7 +271,11 @@ def printed_premises() -> list[sp.Expr]:
 
 
 def numeric_premises(premises: list[sp.Expr], params):
-    """A vectorised numeric function x (..., 4) -> z (..., 11) for ``premises``."""
+    """A vectorised numeric function x (..., 4) -> z (..., 11) for ``premises``.
+
+    Build ``premises`` with ``sinc=sympy.sinc`` so that the code is finite
+    where an angle is zero.
+    """
     import numpy as np
 
     S = SYMBOLS

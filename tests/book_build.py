@@ -1,0 +1,55 @@
+"""Build the book once per test session (forced execution, warnings as errors)."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+BOOK = ROOT / "book"
+
+
+def chapters() -> list[str]:
+    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
+    return [toc["root"]] + [entry["file"] for entry in toc.get("chapters", [])]
+
+
+@dataclass
+class Build:
+    returncode: int
+    log: str
+    html: Path
+
+
+def _config(tmp: Path) -> Path:
+    cfg = yaml.safe_load((ROOT / "_config.yml").read_text())
+    # Force execution: never trust a cache in a test.
+    cfg["execute"]["execute_notebooks"] = "force"
+    cfg["bibtex_bibfiles"] = [str(BOOK / f) for f in cfg["bibtex_bibfiles"]]
+    cfg["sphinx"]["local_extensions"] = {k: str(ROOT / v) for k, v in
+                                         cfg["sphinx"]["local_extensions"].items()}
+    mathjax = os.environ.get("TSPAPER_MATHJAX_DIR")
+    if mathjax:
+        # Serve MathJax from the build itself (the CI machine has no CDN).
+        static = tmp / "static"
+        shutil.copytree(mathjax, static / "mathjax")
+        cfg["sphinx"]["config"]["html_static_path"] = [str(static)]
+        cfg["sphinx"]["config"]["mathjax_path"] = "mathjax/tex-mml-chtml.js"
+    path = tmp / "_config.yml"
+    path.write_text(yaml.safe_dump(cfg))
+    return path
+
+
+def build(tmp: Path) -> Build:
+    exe = shutil.which("jupyter-book") or str(Path(sys.executable).with_name("jupyter-book"))
+    out = tmp / "out"
+    cmd = [exe, "build", "book/", "--path-output", str(out), "--all", "-W", "-n",
+           "--keep-going", "--config", str(_config(tmp))]
+    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    return Build(proc.returncode, proc.stdout + proc.stderr, out / "_build" / "html")

@@ -1,0 +1,108 @@
+"""Open every page of the built book in headless Chromium and check it.
+
+Checks: MathJax typeset the equations (no raw TeX left outside code), every
+image and animation frame loaded, no error output or traceback is shown,
+and internal links resolve. Saves screenshots of the scorecard and the
+simulation chapter under ``_build/screenshots``. Without Chromium this
+skips with its reason, unless TSPAPER_REQUIRE_BROWSER=1 (set by .ci/run).
+"""
+
+from __future__ import annotations
+
+import functools
+import http.server
+import os
+import shutil
+import threading
+from pathlib import Path
+from urllib.parse import urljoin, urlparse
+
+import pytest
+
+from .book_build import ROOT, chapters
+
+pytestmark = [pytest.mark.notebooks, pytest.mark.xdist_group("book")]
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+
+VISIBLE_TEXT = """() => {
+  const main = document.querySelector('main') || document.body;
+  const copy = main.cloneNode(true);
+  copy.querySelectorAll('pre, code, .cell_input, script, style, mjx-container').forEach(e => e.remove());
+  return copy.innerText;
+}"""
+
+
+class _QuietHandler(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, *args):
+        pass
+
+
+def _need_browser():
+    reason = None
+    if CHROMIUM is None:
+        reason = "Chromium is not installed (apt-get install chromium)"
+    else:
+        try:
+            import playwright.sync_api  # noqa: F401
+        except ImportError:
+            reason = "playwright is not installed"
+    if reason:
+        if os.environ.get("TSPAPER_REQUIRE_BROWSER") == "1":
+            pytest.fail(f"browser checks required but unavailable: {reason}")
+        pytest.skip(reason)
+
+
+@pytest.fixture(scope="module")
+def site(built_book):
+    _need_browser()
+    assert built_book.returncode == 0, built_book.log[-3000:]
+    server = http.server.ThreadingHTTPServer(
+        ("127.0.0.1", 0), functools.partial(_QuietHandler, directory=str(built_book.html)))
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=CHROMIUM, args=FLAGS)
+        yield browser, f"http://127.0.0.1:{server.server_address[1]}/", built_book.html
+        browser.close()
+    server.shutdown()
+
+
+@pytest.mark.parametrize("chapter", chapters())
+def test_page_renders_cleanly_in_chromium(site, chapter):
+    browser, base, html = site
+    page = browser.new_page(viewport={"width": 1300, "height": 900})
+    page.goto(urljoin(base, f"{chapter}.html"), wait_until="load")
+    page.evaluate("async () => { if (window.MathJax && MathJax.startup) "
+                  "{ await MathJax.startup.promise; } }")
+    page.wait_for_timeout(300)
+    text = page.evaluate(VISIBLE_TEXT)
+    raw = [m for m in ("$$", "\\begin", "\\(", "\\[", "\\frac") if m in text]
+    assert not raw, f"untypeset TeX on {chapter}: {raw}"
+    source = (ROOT / "book" / f"{chapter}.md").read_text()
+    if "$" in source:
+        assert page.locator("mjx-container").count() > 0, f"no MathJax output on {chapter}"
+    broken = page.evaluate("() => Array.from(document.images)"
+                           ".filter(i => !(i.complete && i.naturalWidth > 0)).map(i => i.src)")
+    assert not broken, f"images not loaded on {chapter}: {broken[:3]}"
+    assert page.locator(".output.traceback, .output.error, .output.stderr").count() == 0
+    assert "Traceback (most recent call last)" not in text
+    hrefs = page.evaluate("() => Array.from(document.querySelectorAll('a[href]'))"
+                          ".map(a => a.getAttribute('href'))")
+    missing = []
+    for href in hrefs:
+        url = urlparse(urljoin(f"{base}{chapter}.html", href))
+        if url.netloc != urlparse(base).netloc or not url.path.endswith(".html"):
+            continue
+        if not (html / url.path.lstrip("/")).exists():
+            missing.append(href)
+    assert not missing, f"broken internal links on {chapter}: {missing}"
+    if chapter in ("scorecard", "simulation"):
+        shots = ROOT / "_build" / "screenshots"
+        shots.mkdir(parents=True, exist_ok=True)
+        page.screenshot(path=str(shots / f"{chapter}.png"), full_page=True)
+    page.close()
