@@ -23,10 +23,11 @@ parse:
 bibtex_bibfiles:
   - references.bib
 
+# Binder and Colab buttons need a public repository URL, which this book
+# does not have yet; without one Jupyter Book links to its own repository.
 launch_buttons:
-  binderhub_url: https://mybinder.org
-  colab_url: https://colab.research.google.com
-  notebook_interface: classic
+  binderhub_url: ""
+  colab_url: ""
 
 sphinx:
   local_extensions:
