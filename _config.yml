@@ -40,6 +40,4 @@ sphinx:
     math_eqref_format: "Eq. {number}"
     bibtex_reference_style: author_year
     html_show_copyright: false
-    suppress_warnings:
-      # myst-nb reports glued figures/tables as "mime type" choices it made.
-      - mystnb.unknown_mime_type
+    suppress_warnings: []

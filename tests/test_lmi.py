@@ -118,3 +118,9 @@ def test_printed_gains_violate_the_lmis_on_our_model(paper8):
                                       m.uncertainty)
     assert worst > 0 and violated
     assert np.all(np.linalg.eigvalsh(paper.P_PRINTED) > 0)
+
+
+def test_bisection_problem_is_compiled_once_with_alpha_as_parameter():
+    model = tsmodel.trapezoid_model(P, lmi.CERTIFIED_REGION)
+    prob = lmi._Problem(model.vertices(), model.uncertainty, "wtg", "diagonal")
+    assert prob.problem.is_dpp() and prob.alpha.name() == "alpha"

@@ -165,3 +165,10 @@ def test_single_state_memberships_equal_batch_memberships(paper, rng):
     assert np.allclose(batch, single, rtol=1e-13, atol=1e-15)
     with pytest.raises(t.OutsideRegionError, match="z11"):
         paper.memberships_from_premises([0.5, 0.0, 5.0])
+
+
+def test_vertex_controllability_agrees_with_python_control(paper):
+    import control
+
+    for props, (A, B) in zip(t.vertex_properties(paper), paper.vertices()):
+        assert props["ctrb_rank"] == np.linalg.matrix_rank(control.ctrb(A, B))
