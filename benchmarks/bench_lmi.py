@@ -3,22 +3,13 @@
 Run: python benchmarks/bench_lmi.py
 """
 
-import time
 import warnings
 
+from _timing import best_time as timed
 from tspaper import PAPER_PARAMS as P
 from tspaper import lmi, tsmodel
 
 warnings.filterwarnings("ignore", message="Solution may be inaccurate")
-
-
-def timed(fn, repeat=3):
-    best = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
 
 
 def attempt(model, alpha=0.0, **kw):

@@ -3,9 +3,9 @@
 Run: python benchmarks/bench_simulate.py
 """
 
-import time
 import warnings
 
+from _timing import best_time
 from tspaper import PAPER_PARAMS as P
 from tspaper import controllers, simulate
 from tspaper.trajectory import PAPER_PATH
@@ -14,12 +14,7 @@ warnings.filterwarnings("ignore", message="Solution may be inaccurate")
 
 
 def best(fn, repeat=3):
-    out = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        out = min(out, time.perf_counter() - t0)
-    return out
+    return best_time(fn, repeat)[0]
 
 
 def main():

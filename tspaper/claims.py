@@ -153,8 +153,8 @@ def _fmt(v) -> str:
     if isinstance(v, float):
         return f"{v:.4g}"
     if isinstance(v, (list, tuple, np.ndarray)):
-        arr = np.asarray(v, dtype=float)
-        return np.array2string(arr, precision=3, separator=", ", max_line_width=200)
+        arr = np.atleast_2d(np.asarray(v, dtype=float))
+        return "; ".join("[" + ", ".join(f"{x:.4g}" for x in row) + "]" for row in arr)
     return "—" if v is None else str(v)
 
 
@@ -184,9 +184,7 @@ def _verdict_of(entry: dict, ours, done: dict[str, str]) -> tuple[str, str]:
         return ("reproduced" if ours else "not reproducible",
                 "feasible" if ours else "LMIs infeasible on the paper's model at alpha = 0")
     if kind == "claim":
-        if ours:
-            return "reproduced", "the statement holds in our computation"
-        return entry.get("if_false", "differs"), "the statement fails in our computation"
+        return ("reproduced", "") if ours else (entry.get("if_false", "differs"), "")
     if kind == "figure":
         return done[entry["depends_on"]], f"follows {entry['depends_on']}"
     raise ValueError(f"unknown claim kind {kind!r} in {entry['id']}")
