@@ -1,39 +1,43 @@
-"""Compare the glued values of two builds of the book.
+"""Compare the glued numbers of two builds of the book.
 
-Usage: python benchmarks/glue_diff.py BUILD_A BUILD_B
-where BUILD_* are ``_build`` folders (with ``jupyter_execute/``). Values
-that are timings by design (solver times, design-time plots, and figures,
-whose PNG bytes embed nothing numeric we glue) are reported apart.
+Usage: python benchmarks/glue_diff.py HTML_A HTML_B
+where HTML_* are built ``_build/html`` folders. Every ``{glue:text}`` value
+renders as ``<span class="pasted-text">``; glued tables as HTML tables
+inside pasted outputs. The solver-timing table and the status page are excluded: they are timings.
 """
 
-import json
+import re
 import sys
 from pathlib import Path
 
-TIMING = {"tab_solvers", "fig_scaling"}
+TEXT = re.compile(r'<span class="pasted-text">(.*?)</span>', re.S)
+TABLE = re.compile(r"<table.*?</table>", re.S)
+TIMING_HINT = "time (s)"  # the solver table
+# The status page lists execution times per chapter: timings by design.
+SKIP_PAGES = {"status"}
 
 
-def glued(build: Path) -> dict:
+def glued(html: Path) -> dict:
     out = {}
-    for nb in sorted((build / "jupyter_execute").glob("*.ipynb")):
-        for cell in json.loads(nb.read_text())["cells"]:
-            for o in cell.get("outputs", []):
-                meta = o.get("metadata", {}).get("scrapbook")
-                if meta:
-                    data = o.get("data", {})
-                    value = data.get("text/plain") or data.get("text/html") or ""
-                    out[f"{nb.stem}:{meta['name']}"] = "".join(value)
+    for page in sorted(html.glob("*.html")):
+        if page.stem in SKIP_PAGES:
+            continue
+        text = page.read_text()
+        for i, v in enumerate(TEXT.findall(text)):
+            out[f"{page.stem}:text{i}"] = v
+        for i, v in enumerate(TABLE.findall(text)):
+            if TIMING_HINT not in v:
+                out[f"{page.stem}:table{i}"] = v
     return out
 
 
 def main(a: str, b: str) -> int:
     ga, gb = glued(Path(a)), glued(Path(b))
     keys = sorted(set(ga) | set(gb))
-    differ = [k for k in keys if ga.get(k) != gb.get(k) and k.split(":")[1] not in TIMING
-              and not k.split(":")[1].startswith("fig")]
-    print(f"{len(keys)} glued values; {len(differ)} differ (timings and figures excluded)")
+    differ = [k for k in keys if ga.get(k) != gb.get(k)]
+    print(f"{len(keys)} glued values and tables; {len(differ)} differ (timing table excluded)")
     for k in differ:
-        print(f"  {k}: {ga.get(k)!r:.80} != {gb.get(k)!r:.80}")
+        print(f"  {k}: {ga.get(k)!r:.100} != {gb.get(k)!r:.100}")
     return 1 if differ else 0
 
 

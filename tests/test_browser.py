@@ -98,7 +98,10 @@ def test_page_renders_cleanly_in_chromium(site, chapter):
         url = urlparse(urljoin(f"{base}{chapter}.html", href))
         if url.netloc != urlparse(base).netloc or not url.path.endswith(".html"):
             continue
-        if not (html / url.path.lstrip("/")).exists():
+        target = html / url.path.lstrip("/")
+        if not target.exists():
+            missing.append(href)
+        elif url.fragment and f'id="{url.fragment}"' not in target.read_text():
             missing.append(href)
     assert not missing, f"broken internal links on {chapter}: {missing}"
     if chapter in ("scorecard", "simulation"):

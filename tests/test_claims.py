@@ -50,6 +50,12 @@ def test_every_registry_claim_has_a_computed_value(computed):
     assert not missing
 
 
+def test_every_claim_links_to_a_labelled_cell_of_its_chapter():
+    book = Path(__file__).resolve().parents[1] / "book"
+    for e in claims.load_registry():
+        assert f"({e['cell']})=" in (book / f"{e['chapter']}.md").read_text(), e["id"]
+
+
 def test_scorecard_refuses_a_claim_without_value(computed):
     partial = dict(computed)
     partial.pop("table4")

@@ -145,6 +145,12 @@ class Verdict:
     verdict: str
     reason: str
     chapter: str
+    cell: str
+
+    @property
+    def link(self) -> str:
+        """Relative URL of the cell that computes the item in the book."""
+        return f"{self.chapter}.html#{self.cell}"
 
 
 def _fmt(v) -> str:
@@ -211,5 +217,5 @@ def scorecard(computed: dict | None = None) -> list[Verdict]:
         if e["kind"] == "consistent":
             pub = f"{_fmt(pub)} vs {_fmt(e['also'])}"
         rows.append(Verdict(e["id"], e["item"], e["where"], _fmt(pub), _fmt(ours), verdict,
-                            f"{e.get('why', '')}; {detail}".strip("; "), e["chapter"]))
+                            f"{e.get('why', '')}; {detail}".strip("; "), e["chapter"], e["cell"]))
     return rows

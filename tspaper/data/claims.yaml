@@ -13,6 +13,7 @@
   item: Table 1, premise bounds
   where: section 4, Table 1
   chapter: tsmodel
+  cell: cell-premise-bounds
   kind: mantissa
   published_from: TABLE1_MANTISSAS
   tol: 0.05
@@ -21,6 +22,7 @@
   item: Table 2, vertex order
   where: section 4, Table 2
   chapter: tsmodel
+  cell: cell-vertices
   kind: claim
   published: vertices ordered (z5, z10, z11) min before max
   why: our vertex order is built to match
@@ -28,6 +30,7 @@
   item: Table 3, memberships pair with Table 2
   where: section 4, Table 3
   chapter: tsmodel
+  cell: cell-pairing
   kind: claim
   published: h_i weights vertex A_i
   why: pairs only with mixed weight definitions; inconsistent with eqs. (6) and section 4
@@ -36,6 +39,7 @@
   item: Eq. (2), equations of motion
   where: section 2, eq. (2)
   chapter: model
+  cell: cell-eq2
   kind: claim
   published: eq. (2) with a1..a5 as printed
   why: proven symbolically against our Euler-Lagrange derivation
@@ -43,6 +47,7 @@
   item: A(x), B(x) with z1..z11 as printed
   where: section 2
   chapter: model
+  cell: cell-corrections
   kind: claim
   published: x' = A(x) x + B(x) u with the printed z1..z11
   why: signs of z3, z8 and "2 cos q2" must be corrected
@@ -50,6 +55,7 @@
   item: Exact 2048-rule T-S model
   where: section 4
   chapter: tsmodel
+  cell: cell-full-model
   kind: claim
   published: the 2048-rule model represents the arm exactly in the workspace
   why: max reconstruction error at 10 000 states is rounding
@@ -57,6 +63,7 @@
   item: Eq. (21), uncertainty bounds the neglected terms
   where: section 4, eq. (21)
   chapter: tsmodel
+  cell: cell-coverage
   kind: claim
   published: DeltaA = H_a Delta W_a covers A(x) - sum h_i A_i
   why: one scalar per row cannot represent independent premise errors
@@ -64,12 +71,14 @@
   item: Theorem 1 feasible on the 8-rule model
   where: section 3.3 and section 5
   chapter: lmi
+  cell: cell-sweep8
   kind: solvable
   why: two vertex input matrices are indefinite; their hull contains singular ones
 - id: P_posdef
   item: P positive definite
   where: section 5, P
   chapter: lmi
+  cell: cell-audit
   kind: claim
   published: P = P^T > 0
   why: eigenvalues of the printed P
@@ -77,6 +86,7 @@
   item: P and F1..F8 satisfy Theorem 1
   where: section 5, P and F1..F8
   chapter: lmi
+  cell: cell-audit
   kind: claim
   published: the printed P, F solve the LMIs
   why: largest block eigenvalue positive on our model for every multiplier
@@ -84,6 +94,7 @@
   item: Table 4, RMSE (T-S, PID)
   where: section 5, Table 4
   chapter: simulation
+  cell: cell-table4
   kind: value
   published_from: TABLE4
   tol: 0.5
@@ -92,6 +103,7 @@
   item: PID q1 RMSE in the text vs Table 4
   where: section 5, text
   chapter: simulation
+  cell: cell-table4
   kind: consistent
   published: 0.011
   also: 0.0011
@@ -101,6 +113,7 @@
   item: Fig. 4 labels vs Table 4
   where: section 5, Fig. 4
   chapter: simulation
+  cell: cell-table4
   kind: consistent
   published: [0.024, 0.033, 0.073]
   also: [0.0024, 0.0033, 0.0073]
@@ -110,6 +123,7 @@
   item: T-S tracks better than PID (angles)
   where: abstract, sections 5 and 6
   chapter: simulation
+  cell: cell-verdict4
   kind: claim
   published: joint-angle RMSE much smaller with T-S
   why: holds against the plain PID; computed torque does as well
@@ -117,6 +131,7 @@
   item: T-S path nearly coincides with the reference, PID deviates
   where: section 5, Fig. 2
   chapter: simulation
+  cell: cell-figures
   kind: claim
   published: T-S tip error far below PID's
   why: largest tip deviation of T-S below a tenth of PID's
@@ -124,6 +139,7 @@
   item: Velocity RMSE similar for both controllers
   where: section 5, Figs. 9-12
   chapter: simulation
+  cell: cell-figures
   kind: claim
   published: velocity RMSEs of T-S and PID within a factor of two
   why: ratio of velocity RMSEs
@@ -131,6 +147,7 @@
   item: Stability guaranteed with the friction disturbance
   where: abstract and section 6
   chapter: lmi
+  cell: cell-lyapunov
   kind: claim
   published: LMI certificate covers the disturbed arm
   why: with Stribeck friction added, V' + 2 alpha V > 0 at small states of the certified loop
@@ -139,29 +156,34 @@
   item: Fig. 2, Cartesian path
   where: section 5
   chapter: simulation
+  cell: cell-figures
   kind: figure
   depends_on: path_coincides
 - id: fig3
   item: Fig. 3, RMSE of joint angles
   where: section 5
   chapter: simulation
+  cell: cell-figures
   kind: figure
   depends_on: table4
 - id: fig4
   item: Fig. 4, RMSE of joint velocities
   where: section 5
   chapter: simulation
+  cell: cell-figures
   kind: figure
   depends_on: fig4_labels
 - id: fig5_8
   item: Figs. 5-8, joint angles and errors
   where: section 5
   chapter: simulation
+  cell: cell-figures
   kind: figure
   depends_on: ts_beats_pid
 - id: fig9_12
   item: Figs. 9-12, joint velocities and errors
   where: section 5
   chapter: simulation
+  cell: cell-figures
   kind: figure
   depends_on: velocity_similar
