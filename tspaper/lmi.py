@@ -252,22 +252,16 @@ class _Problem:
         if uncertainty is None:
             self.g = None
         elif multiplier == "scalar":
-            self.g_scalar = cp.Variable(nonneg=True, name="gamma")
-            self.g = self.g_scalar * np.ones(q)
+            self.g = cp.Variable(nonneg=True, name="gamma") * np.ones(q)
         elif multiplier == "diagonal":
             self.g = cp.Variable(q, nonneg=True, name="gamma")
         else:
             raise ValueError(f"multiplier must be 'scalar' or 'diagonal', got {multiplier!r}")
         blocks = block_matrices(vertices, X, M, self.alpha, uncertainty, self.g,
                                 relaxation, ops=cp)
-        self.t = cp.Variable(name="t") if phase_one else None
-        cons, self.names = [], []
-        for name, blk in blocks.items():
-            size = blk.shape[0]
-            sym = (blk + blk.T) / 2
-            bound = self.t if phase_one else -EPS
-            cons.append(sym << bound * np.eye(size))
-            self.names.append(name)
+        t = cp.Variable(name="t") if phase_one else None
+        bound = t if phase_one else -EPS
+        cons = [(blk + blk.T) / 2 << bound * np.eye(blk.shape[0]) for blk in blocks.values()]
         if fixed is None:
             cons.append(X >> np.eye(n))
             if gain_bound is not None:
@@ -282,13 +276,11 @@ class _Problem:
             cons.append(self.g >= 1e-8)
             if phase_one:
                 cons.append(self.g <= 1e6)
-        self.block_constraints = cons[: len(blocks)]
         if phase_one:
-            objective = cp.Minimize(self.t)
+            objective = cp.Minimize(t)
         else:
             objective = cp.Minimize(cp.trace(X) if fixed is None else 0)
         self.problem = cp.Problem(objective, cons)
-        self.r, self.n, self.m, self.q = r, n, m, q
 
     def solve(self, alpha, solver, **kwargs):
         self.alpha.value = float(alpha)
@@ -306,8 +298,10 @@ def _hint(violated: list[str], r: int, relaxation: str) -> str:
     if not violated:
         return "the solver failed; try another solver (solver='SCS') or rescale the model"
     if ii and len(ii) == r:
-        return ("every vertex fails on its own: lower alpha, shrink the region "
-                "(smaller premise ranges), or tighten the uncertainty")
+        return ("no common certificate (every block is active at the best point): lower "
+                "alpha, shrink the region, tighten the uncertainty, or look for vertex input "
+                "matrices that make a blend singular (lmi.input_singularity, "
+                "lmi.pairwise_feasibility)")
     if ii:
         return (f"vertices {', '.join(v[3:] for v in ii)} cannot be stabilised together "
                 "with the others at this alpha: check their input matrices B_i")

@@ -49,8 +49,6 @@ __all__ = [
     "vertex_properties",
 ]
 
-STATE_NAMES = ("q1", "q2", "dq1", "dq2")
-
 
 class OutsideRegionError(ValueError):
     """A state or premise lies outside the region where a T-S model is exact."""
