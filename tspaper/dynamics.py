@@ -215,18 +215,22 @@ def _inverse_dynamics_scalar(q1, q2, dq1, dq2, ddq1, ddq2, params):
     return tau1, tau2
 
 
-def _forward_dynamics_scalar(q1, q2, dq1, dq2, tau1, tau2, params):
-    """Same formulas as :func:`forward_dynamics` on Python floats (fast path)."""
+def _net_torques_scalar(q1, q2, dq1, dq2, tau1, tau2, params):
+    """τ − C dq − K dq − G and the entries (m11, m12, m22) of M(q), on floats."""
     a1, a2, a3, a4, a5 = lumped_coefficients(params)
     c, s = math.cos(q2), math.sin(q2)
     s12 = math.sin(q1 + q2)
-    m11 = a1 + 2 * a2 * c
-    m12 = a3 + a2 * c
     rhs1 = (tau1 + a2 * s * (2 * dq1 * dq2 + dq2 * dq2)
             - params.k1 * dq1 - a4 * math.sin(q1) - a5 * s12)
     rhs2 = tau2 - a2 * s * dq1 * dq1 - params.k2 * dq2 - a5 * s12
-    inv_det = 1.0 / (m11 * a3 - m12 * m12)
-    return (dq1, dq2, (a3 * rhs1 - m12 * rhs2) * inv_det, (m11 * rhs2 - m12 * rhs1) * inv_det)
+    return rhs1, rhs2, a1 + 2 * a2 * c, a3 + a2 * c, a3
+
+
+def _forward_dynamics_scalar(q1, q2, dq1, dq2, tau1, tau2, params):
+    """Same formulas as :func:`forward_dynamics` on Python floats (fast path)."""
+    rhs1, rhs2, m11, m12, m22 = _net_torques_scalar(q1, q2, dq1, dq2, tau1, tau2, params)
+    inv_det = 1.0 / (m11 * m22 - m12 * m12)
+    return (dq1, dq2, (m22 * rhs1 - m12 * rhs2) * inv_det, (m11 * rhs2 - m12 * rhs1) * inv_det)
 
 
 def premise_variables(x: ArrayLike, params) -> NDArray:

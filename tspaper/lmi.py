@@ -205,6 +205,11 @@ def block_matrices(vertices, X, M, alpha, uncertainty: NormBounded | None = None
     return blocks
 
 
+def _largest_eigenvalues(blocks: dict) -> dict[str, float]:
+    """λ_max of the symmetric part of each block, computed in numpy."""
+    return {k: float(np.linalg.eigvalsh((b + b.T) / 2).max()) for k, b in blocks.items()}
+
+
 def verify(design: PDCDesign, vertices, uncertainty: NormBounded | None = None,
            margin: float = MARGIN) -> VerificationReport:
     """Rebuild every LMI block in numpy and check it, independently of cvxpy.
@@ -215,7 +220,7 @@ def verify(design: PDCDesign, vertices, uncertainty: NormBounded | None = None,
     blocks = block_matrices(vertices, design.X, design.M, design.alpha, uncertainty,
                             design.gamma if uncertainty is not None else None,
                             design.relaxation)
-    lam = {k: float(np.linalg.eigvalsh((b + b.T) / 2).max()) for k, b in blocks.items()}
+    lam = _largest_eigenvalues(blocks)
     x_min = float(np.linalg.eigvalsh(design.X).min())
     ok = x_min > margin and max(lam.values()) < -margin
     return VerificationReport(lam, x_min, margin, bool(ok))
@@ -407,8 +412,8 @@ def _phase_one(vertices, alpha, uncertainty, relaxation, multiplier, solver,
     X = np.asarray(prob.X.value if fixed is None else fixed[0], float)
     M = [np.asarray(Mi.value, float) for Mi in prob.M] if fixed is None else fixed[1]
     gamma = None if prob.g is None else np.atleast_1d(np.asarray(prob.g.value, float))
-    blocks = block_matrices(vertices, X, M, alpha, uncertainty, gamma, relaxation)
-    lam = {k: float(np.linalg.eigvalsh((b + b.T) / 2).max()) for k, b in blocks.items()}
+    lam = _largest_eigenvalues(block_matrices(vertices, X, M, alpha, uncertainty, gamma,
+                                              relaxation))
     violated = [k for k, v in lam.items() if v >= -MARGIN]
     return violated, max(lam.values())
 
@@ -433,8 +438,7 @@ def best_margin(vertices, X: ArrayLike, F: ArrayLike, alpha: float,
     M = [np.asarray(Fi, float) @ X for Fi in F]
     vertices = [(np.asarray(A, float), np.asarray(B, float)) for A, B in vertices]
     if uncertainty is None:
-        blocks = block_matrices(vertices, X, M, alpha, None, None, relaxation)
-        lam = {k: float(np.linalg.eigvalsh((b + b.T) / 2).max()) for k, b in blocks.items()}
+        lam = _largest_eigenvalues(block_matrices(vertices, X, M, alpha, None, None, relaxation))
         return max(lam.values()), [k for k, v in lam.items() if v >= -MARGIN]
     violated, worst = _phase_one(vertices, alpha, uncertainty, relaxation, multiplier,
                                  solver, fixed=(X, M))

@@ -19,7 +19,7 @@ from scipy.integrate import solve_ivp
 
 from . import dynamics
 from .friction import PAPER_FRICTION, Stribeck
-from .params import PAPER_PARAMS, lumped_coefficients
+from .params import PAPER_PARAMS
 from .trajectory import PAPER_PATH, LPath
 
 __all__ = ["Response", "regulate", "SimResult", "simulate", "compare", "table4",
@@ -96,7 +96,7 @@ class SimResult:
         return self.x - self.x_d
 
 
-def _plant_step(x, tau1, tau2, tf1, tf2, h, p, coef):
+def _plant_step(x, tau1, tau2, tf1, tf2, h, p):
     """One RK4 step of the arm with torques and friction held (floats)."""
     f = dynamics._forward_dynamics_scalar
     a, b = tau1 - tf1, tau2 - tf2
@@ -114,17 +114,11 @@ def _plant_step(x, tau1, tau2, tf1, tf2, h, p, coef):
             w1 + h6 * (k1c + 2 * k2c + 2 * k3c + k4c), w2 + h6 * (k1d + 2 * k2d + 2 * k3d + k4d)]
 
 
-def _friction(x, tau1, tau2, friction: Stribeck, p, coef):
+def _friction(x, tau1, tau2, friction: Stribeck, p):
     """Friction torques and stuck flags at state x (floats)."""
-    a1, a2, a3, a4, a5 = coef
-    q1, q2, dq1, dq2 = x
-    c, s = math.cos(q2), math.sin(q2)
-    s12 = math.sin(q1 + q2)
-    m11, m12 = a1 + 2 * a2 * c, a3 + a2 * c
-    det = m11 * a3 - m12 * m12
-    net1 = tau1 + a2 * s * (2 * dq1 * dq2 + dq2 * dq2) - p.k1 * dq1 - a4 * math.sin(q1) - a5 * s12
-    net2 = tau2 - a2 * s * dq1 * dq1 - p.k2 * dq2 - a5 * s12
-    return friction.torques(dq1, dq2, net1, net2, (a3 / det, -m12 / det, m11 / det))
+    net1, net2, m11, m12, m22 = dynamics._net_torques_scalar(*x, tau1, tau2, p)
+    det = m11 * m22 - m12 * m12
+    return friction.torques(x[2], x[3], net1, net2, (m22 / det, -m12 / det, m11 / det))
 
 
 def simulate(controller, *, params=PAPER_PARAMS, path: LPath = PAPER_PATH,
@@ -162,7 +156,6 @@ def simulate(controller, *, params=PAPER_PARAMS, path: LPath = PAPER_PATH,
     t = np.arange(n) * dt
     ref = path.reference(t, params)
     xd = ref.x
-    coef = lumped_coefficients(params)
     h = dt / substeps
     X = np.empty((n, 4))
     U = np.empty((n, 2))
@@ -178,7 +171,7 @@ def simulate(controller, *, params=PAPER_PARAMS, path: LPath = PAPER_PATH,
         if k == n - 1:
             break
         for j in range(substeps):
-            tf1, tf2, st1, st2 = _friction(x, tau1, tau2, friction, params, coef)
+            tf1, tf2, st1, st2 = _friction(x, tau1, tau2, friction, params)
             if st1:
                 x[2] = 0.0
             if st2:
@@ -186,7 +179,7 @@ def simulate(controller, *, params=PAPER_PARAMS, path: LPath = PAPER_PATH,
             if j == 0:
                 TF[k] = tf1, tf2
                 ST[k] = st1, st2
-            x = _plant_step(x, tau1, tau2, tf1, tf2, h, params, coef)
+            x = _plant_step(x, tau1, tau2, tf1, tf2, h, params)
         if not all(math.isfinite(v) for v in x):
             raise RuntimeError(f"{getattr(controller, 'name', 'controller')}: state became "
                                f"non-finite at t = {t[k]:.3f} s (unstable closed loop)")
