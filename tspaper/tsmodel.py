@@ -273,16 +273,21 @@ class SectorModel:
             h = (h[..., :, None] * w[..., j, None, :]).reshape(w.shape[:-2] + (-1,))
         return h
 
-    def _memberships_single(self, z: list, rtol: float = 1e-9) -> NDArray:
+    @cached_property
+    def _bounds_list(self) -> list:
+        """Bounds as (lo, hi, width, slack) floats, for the single-state path."""
+        return [(lo, hi, hi - lo, 1e-9 * max(hi - lo, abs(lo), abs(hi), 1e-300))
+                for lo, hi in self.bounds.tolist()]
+
+    def _memberships_single(self, z: list) -> NDArray:
         """Float fast path of :meth:`memberships_from_premises` for one state."""
         h = [1.0]
-        for j, ((lo, hi), v) in enumerate(zip(self.bounds.tolist(), z)):
-            width = hi - lo
-            slack = rtol * max(width, abs(lo), abs(hi), 1e-300)
+        for (lo, hi, width, slack), v in zip(self._bounds_list, z):
             if not (lo - slack <= v <= hi + slack):
                 self.weights(np.asarray(z))  # raises with the premise names
             w1 = min(max((v - lo) / width, 0.0), 1.0) if width > 0 else 0.5
-            h = [a * b for a in h for b in (1.0 - w1, w1)]
+            w0 = 1.0 - w1
+            h = [a * b for a in h for b in (w0, w1)]
         return np.array(h)
 
     def memberships(self, x: ArrayLike) -> NDArray:
