@@ -648,8 +648,7 @@ def reduced_model(params, region: Region = PAPER_REGION,
     kept = tuple(kept)
     dependent = dict(dependent or {})
     approx = tuple(k for k in range(11) if k not in kept and k not in dependent)
-    mid = bounds.mean(1)
-    rad = (bounds[:, 1] - bounds[:, 0]) / 2
+    mid, rad = _centre_radius(bounds)
 
     def kept_matrices(zk):
         zk = np.asarray(zk, float)
@@ -673,10 +672,7 @@ def reduced_model(params, region: Region = PAPER_REGION,
         unc = _paper_uncertainty(rad)
     else:
         raise ValueError(f"uncertainty must be 'rigorous' or 'paper', got {uncertainty!r}")
-    extra = {"midpoints": mid, "radii": rad, "kept": kept, "approximated": approx,
-             "full_bounds": bounds, "exact": lambda x: dynamics.state_matrices(x, params)}
-    return SectorModel(model.A, model.B, model.bounds, model.premises, model.names,
-                       region, unc, extra)
+    return _with_uncertainty(model, params, bounds, kept, approx, unc)
 
 
 def coupled_reduced_model(params, region: Region = PAPER_REGION,
@@ -726,8 +722,7 @@ def trapezoid_model(params, region: Region = PAPER_REGION,
     def half_width(z11):
         return base + (z11 - z11lo) * (z10hi - base) / (z11hi - z11lo)
 
-    mid = bounds.mean(1)
-    rad = (bounds[:, 1] - bounds[:, 0]) / 2
+    mid, rad = _centre_radius(bounds)
 
     def zeta(x):
         z = premises(x)
@@ -748,11 +743,8 @@ def trapezoid_model(params, region: Region = PAPER_REGION,
     approx = tuple(k for k in range(11) if k not in (4, 9, 10))
     _, dA, _, _ = affine_coefficients(matrices, 11)
     unc = _rigorous_uncertainty(dA, rad, approx)
-    extra = {"midpoints": mid, "radii": rad, "kept": (9, 10), "approximated": approx,
-             "full_bounds": bounds, "exact": lambda x: dynamics.state_matrices(x, params),
-             "half_width": half_width}
-    return SectorModel(model.A, model.B, model.bounds, model.premises, model.names,
-                       region, unc, extra)
+    return _with_uncertainty(model, params, bounds, (9, 10), approx, unc,
+                             half_width=half_width)
 
 
 def paper_reduced_model(params, region: Region = PAPER_REGION,
@@ -760,6 +752,22 @@ def paper_reduced_model(params, region: Region = PAPER_REGION,
                         bounds: ArrayLike | None = None) -> SectorModel:
     """The paper's 8-rule model: premises z5, z10, z11, Table 2 vertex order."""
     return reduced_model(params, region, KEPT_PREMISES, uncertainty, bounds)
+
+
+def _centre_radius(bounds: NDArray) -> tuple[NDArray, NDArray]:
+    """Midpoints z_m and radii z_r of the premise bounds (eq. 7)."""
+    return bounds.mean(1), (bounds[:, 1] - bounds[:, 0]) / 2
+
+
+def _with_uncertainty(model: SectorModel, params, bounds, kept, approx, unc,
+                      **more) -> SectorModel:
+    """``model`` with its uncertainty and the data :func:`coverage` needs."""
+    mid, rad = _centre_radius(bounds)
+    extra = {"midpoints": mid, "radii": rad, "kept": tuple(kept), "approximated": approx,
+             "full_bounds": bounds, "exact": lambda x: dynamics.state_matrices(x, params),
+             **more}
+    return SectorModel(model.A, model.B, model.bounds, model.premises, model.names,
+                       model.region, unc, extra)
 
 
 def _rigorous_uncertainty(dA: NDArray, rad: NDArray, approx: Sequence[int]) -> NormBounded:
