@@ -108,7 +108,7 @@ def test_printed_pid_has_the_signs_of_e_equal_q_minus_qd():
     pid = audit.printed_pid(P)
     g = paper.PID_GAINS
     assert (pid.kp, pid.ki, pid.kd) == (-g["KP"], -g["KI"], -g["KD"])
-    assert not pid.gravity_compensation
+    assert pid.compensation == "none"
 
 
 @pytest.fixture(scope="module")

@@ -1,11 +1,20 @@
-"""Tracking controllers: PID, T-S PDC with feedforward, computed torque.
+"""Tracking controllers: PID, T-S PDC, computed torque, gain-scheduled LQR.
 
 Each controller is called as ``controller(k, x, ref, dt)``: sample index,
 measured state, the sampled :class:`tspaper.arm.trajectory.Reference`, and
 the sampling period; it returns joint torques and knows nothing of the
 friction. ``prepare(ref)`` precomputes what depends on the reference alone.
-The PDC gains come from :mod:`tspaper.arm.designs`; the closed loop is run
-by :mod:`tspaper.arm.simulate`; the paper's printed gains are in
+
+Every law is written on the last axis, so the same object runs one arm
+(``x`` of shape (4,)) and a batch (``x`` of shape (B, 4),
+:mod:`tspaper.arm.batch`). Gains may carry a leading batch axis, to sweep a
+gain scale over the arms of one batch.
+
+Model knowledge is stated per law: ``compensation="gravity"`` adds G(q);
+``compensation="feedforward"`` adds τ_d + G(q) − G(q_d), the model torque of
+the reference with the gravity taken at the measured angles, which is the
+feedforward of the T-S law. The PDC gains come from
+:mod:`tspaper.arm.designs`; the paper's printed gains from
 :mod:`tspaper.paper`.
 """
 
@@ -15,90 +24,272 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from . import dynamics
 
-__all__ = ["PID", "PDCTracking", "ComputedTorque", "unchecked_memberships", "CT_BANDWIDTH"]
+__all__ = ["PID", "PDCTracking", "ComputedTorque", "LQRTracking", "pid_gains", "lqr_schedule",
+           "reference_linearisation", "unchecked_memberships", "clipped_memberships",
+           "CT_BANDWIDTH", "COMPENSATIONS"]
+
 #: Natural frequency (rad/s) of the computed-torque error dynamics, ζ = 1.
 CT_BANDWIDTH = 10.0
+#: Model knowledge a PID may add to its feedback.
+COMPENSATIONS = ("none", "gravity", "feedforward")
+
+
+def _model_torque(compensation: str, k: int, x: NDArray, ff: NDArray | None, params) -> NDArray:
+    """0, G(q), or τ_d + G(q) − G(q_d) (``ff`` holds τ_d − G(q_d) per sample)."""
+    if compensation == "none":
+        return np.zeros(2)
+    g = dynamics.gravity_torque(x[..., :2], params)
+    return g if compensation == "gravity" else ff[k] + g
+
+
+def _feedforward(ref, params) -> NDArray:
+    """τ_d − G(q_d) for every sample of the reference, shape (N, 2)."""
+    return (dynamics.inverse_dynamics(ref.q, ref.dq, ref.ddq, params)
+            - dynamics.gravity_torque(ref.q, params))
 
 
 @dataclass
 class PID:
-    """u = K_P e + K_I ∫e dt + K_D ė (+ G(q)), e = q_d − q, per joint.
+    """u = K_P e + K_I ∫e dt + K_D ė (+ model torque), e = q_d − q, per joint.
 
-    The paper's gains are :func:`tspaper.paper.audit.printed_pid`.
+    Parameters
+    ----------
+    kp, ki, kd : float or array_like
+        Gains, broadcast against the (…, 2) error: a scalar, one per joint
+        (2,), or one row per arm of a batch (B, 2).
+    params : RobotParams, optional
+        The controller's model, needed unless ``compensation == "none"``.
+    compensation : {"none", "gravity", "feedforward"}
+        What the law adds: nothing, G(q), or τ_d + G(q) − G(q_d).
+
+    The paper's gains are :func:`tspaper.paper.audit.printed_pid`; gains by
+    pole placement are :func:`pid_gains`.
     """
 
-    kp: float
-    ki: float
-    kd: float
+    kp: ArrayLike
+    ki: ArrayLike
+    kd: ArrayLike
     params: object = None
-    gravity_compensation: bool = False
+    compensation: str = "none"
     name: str = "pid"
     integral: NDArray = field(default_factory=lambda: np.zeros(2))
+
+    def __post_init__(self) -> None:
+        if self.compensation not in COMPENSATIONS:
+            raise ValueError(f"compensation must be one of {COMPENSATIONS}, "
+                             f"got {self.compensation!r}")
+        if self.compensation != "none" and self.params is None:
+            raise ValueError(f"compensation={self.compensation!r} needs the model params")
+        self.kp, self.ki, self.kd = (np.asarray(g, float) for g in (self.kp, self.ki, self.kd))
 
     def reset(self) -> None:
         self.integral = np.zeros(2)
 
     def prepare(self, ref) -> None:
         self.reset()
+        self._ff = _feedforward(ref, self.params) if self.compensation == "feedforward" else None
 
     def __call__(self, k, x, ref, dt) -> NDArray:
-        e = ref.q[k] - x[:2]
-        u = self.kp * e + self.ki * self.integral + self.kd * (ref.dq[k] - x[2:])
+        e = ref.q[k] - x[..., :2]
+        u = self.kp * e + self.ki * self.integral + self.kd * (ref.dq[k] - x[..., 2:])
         self.integral = self.integral + e * dt
-        if self.gravity_compensation:
-            u = u + dynamics.gravity_torque(x[:2], self.params)
-        return u
+        return u + _model_torque(self.compensation, k, x, self._ff, self.params)
+
+
+def pid_gains(params, omega: ArrayLike, q: ArrayLike) -> tuple[NDArray, NDArray, NDArray]:
+    """PID gains placing a triple pole at −ω on each joint's inertia at angles ``q``.
+
+    With m_j = M_jj(q), the loop m s³ + k_D s² + k_P s + k_I = m (s + ω)³ gives
+    k_D = 3 m ω, k_P = 3 m ω², k_I = m ω³: the textbook tuning of a joint
+    servo whose coupling and gravity are left to the integral term (or to a
+    compensation).
+
+    Parameters
+    ----------
+    omega : float or array_like (B,)
+        Bandwidth (rad/s); an array gives one row of gains per arm.
+
+    Returns
+    -------
+    kp, ki, kd : ndarray, shape (2,) or (B, 2)
+    """
+    m = np.diagonal(dynamics.mass_matrix(np.asarray(q, float), params))
+    w = np.asarray(omega, float)[..., None]
+    if np.any(w <= 0):
+        raise ValueError("omega must be positive")
+    return 3 * m * w**2, m * w**3, 3 * m * w
 
 
 @dataclass
 class ComputedTorque:
-    """u = M(q)(q̈_d + K_D ė + K_P e) + C(q, q̇) q̇ + K q̇ + G(q)."""
+    """u = M(q)(q̈_d + K_D ė + K_P e) + C(q, q̇) q̇ + K q̇ + G(q), K_P = ω², K_D = 2ω.
+
+    ``omega`` is a float or a (B, 1) column, one bandwidth per arm.
+    """
 
     params: object
-    omega: float = CT_BANDWIDTH
+    omega: ArrayLike = CT_BANDWIDTH
     name: str = "ct"
 
     def prepare(self, ref) -> None:
-        pass
+        self._w = np.asarray(self.omega, float)
 
     def __call__(self, k, x, ref, dt) -> NDArray:
-        kp, kd = self.omega**2, 2 * self.omega
-        v = ref.ddq[k] + kd * (ref.dq[k] - x[2:]) + kp * (ref.q[k] - x[:2])
-        return dynamics.inverse_dynamics(x[:2], x[2:], v, self.params)
+        w = self._w
+        v = ref.ddq[k] + 2 * w * (ref.dq[k] - x[..., 2:]) + w**2 * (ref.q[k] - x[..., :2])
+        return dynamics.inverse_dynamics(x[..., :2], x[..., 2:], v, self.params)
 
 
 @dataclass
 class PDCTracking:
-    """u = τ_d + G(q) − G(q_d) − Σ h_i(x) F_i (x − x_d).
+    """u = τ_d + G(q) − G(q_d) − s Σ h_i F_i (x − x_d).
 
     τ_d = inverse_dynamics(q_d, q̇_d, q̈_d) is the model feedforward of the
     reference; the PDC gains act on the tracking error, blended by the
-    memberships at the measured state.
+    memberships at the measured state (measured from ``set_point`` when the
+    model is in error coordinates).
+
+    Parameters
+    ----------
+    params : RobotParams
+        The controller's model.
+    gains : ndarray (r, m, n) or (B, r, m, n)
+        One set of gains, or one per arm of a batch.
+    memberships : callable
+        x -> (..., r).
+    set_point : array_like (4,), optional
+        The memberships are evaluated at x − set_point.
+    scale : float or array_like (B, 1, 1)
+        Gain scale s (1 for the designed gains).
     """
 
     params: object
     gains: NDArray
     memberships: Callable[[NDArray], NDArray]
     name: str = "ts"
+    set_point: ArrayLike | None = None
+    scale: ArrayLike = 1.0
 
     def prepare(self, ref) -> None:
-        # Feedforward minus the gravity at the reference, for every sample.
-        self._ff = (dynamics.inverse_dynamics(ref.q, ref.dq, ref.ddq, self.params)
-                    - dynamics.gravity_torque(ref.q, self.params))
+        self._ff = _feedforward(ref, self.params)
         self._xd = ref.x
-        r, m, n = self.gains.shape
-        self._flat = self.gains.reshape(r, m * n)
+        g = np.asarray(self.gains, float)
+        self._flat = g.reshape(g.shape[:-2] + (-1,))
+        self._s = np.asarray(self.scale, float)
+        self._x0 = None if self.set_point is None else np.asarray(self.set_point, float)
 
     def __call__(self, k, x, ref, dt) -> NDArray:
-        m, n = self.gains.shape[1:]
-        K = (self.memberships(x) @ self._flat).reshape(m, n)
-        return self._ff[k] + dynamics.gravity_torque(x[:2], self.params) - K @ (x - self._xd[k])
+        m, n = self.gains.shape[-2:]
+        h = self.memberships(x if self._x0 is None else x - self._x0)
+        K = np.einsum("...r,...rk->...k", h, self._flat)
+        K = K.reshape(K.shape[:-1] + (m, n)) * self._s
+        e = x - self._xd[k]
+        return (self._ff[k] + dynamics.gravity_torque(x[..., :2], self.params)
+                - np.einsum("...ij,...j->...i", K, e))
+
+
+def reference_linearisation(params, ref, step: float = 1e-6) -> tuple[NDArray, NDArray]:
+    """A(t), B(t) of the error dynamics along ``ref`` under the feedforward τ_d + G(q) − G(q_d).
+
+    ė ≈ A(t) e + B(t) v for u = τ_d + G(q) − G(q_d) + v; A by central
+    differences of :func:`tspaper.arm.dynamics.forward_dynamics`, B = [0; M(q_d)⁻¹].
+
+    Returns
+    -------
+    A : ndarray (N, 4, 4) ; B : ndarray (N, 4, 2)
+    """
+    xd = ref.x
+    ff = _feedforward(ref, params)
+    cols = []
+    for j in range(4):
+        d = np.zeros(4)
+        d[j] = step
+        fp, fm = (dynamics.forward_dynamics(
+            xd + s * d, ff + dynamics.gravity_torque(xd[:, :2] + s * d[:2], params), params)
+            for s in (1, -1))
+        cols.append((fp - fm) / (2 * step))
+    A = np.stack(cols, -1)
+    B = np.zeros((len(xd), 4, 2))
+    B[:, 2:, :] = np.linalg.inv(dynamics.mass_matrix(ref.q, params))
+    return A, B
+
+
+def lqr_schedule(params, ref, omega: float, every: int = 50) -> tuple[NDArray, NDArray]:
+    """LQR gains along the reference (python-control ``lqr``), every ``every`` samples.
+
+    Weights: Q = diag(ω⁴, ω⁴, ω², ω²), R = diag(m̄)⁻², with m̄ the diagonal
+    of M at the start of the reference. On a decoupled joint m q̈ = v this
+    places the closed loop at natural frequency ω with ζ = √3/2, so ω plays
+    the role of the PID and computed-torque bandwidths.
+
+    Returns
+    -------
+    times : ndarray (S,)
+        Times (s) of the schedule points.
+    gains : ndarray (S, 2, 4)
+    """
+    import control
+
+    if omega <= 0:
+        raise ValueError("omega must be positive")
+    A, B = reference_linearisation(params, ref)
+    m = np.diagonal(dynamics.mass_matrix(ref.q[0], params))
+    Q = np.diag([omega**4, omega**4, omega**2, omega**2])
+    R = np.diag(1.0 / m**2)
+    index = np.unique(np.r_[np.arange(0, len(A), every), len(A) - 1])
+    gains = np.array([control.lqr(A[i], B[i], Q, R)[0] for i in index])
+    return ref.t[index], gains
+
+
+@dataclass
+class LQRTracking:
+    """u = τ_d + G(q) − G(q_d) − K(t)(x − x_d), K(t) interpolated from a schedule.
+
+    The gain-scheduled LQR of a practitioner: the same feedforward as the
+    T-S law, and LQR gains on the linearisation along the reference
+    (:func:`lqr_schedule`), linearly interpolated in time.
+
+    Parameters
+    ----------
+    times : ndarray (S,)
+        Times (s) of the schedule.
+    gains : ndarray (S, 2, 4) or (B, S, 2, 4)
+        One schedule, or one per arm of a batch.
+    """
+
+    params: object
+    times: NDArray
+    gains: NDArray
+    name: str = "lqr"
+
+    def prepare(self, ref) -> None:
+        self._ff = _feedforward(ref, self.params)
+        self._xd = ref.x
+        g = np.asarray(self.gains, float)
+        flat = np.moveaxis(g.reshape(g.shape[:-2] + (-1,)), -2, -1)      # (..., 8, S)
+        interp = np.apply_along_axis(lambda c: np.interp(ref.t, self.times, c), -1, flat)
+        self._K = np.moveaxis(interp, -1, 0).reshape((len(ref.t),) + g.shape[:-3] + (2, 4))
+
+    def __call__(self, k, x, ref, dt) -> NDArray:
+        e = x - self._xd[k]
+        return (self._ff[k] + dynamics.gravity_torque(x[..., :2], self.params)
+                - np.einsum("...ij,...j->...i", self._K[k], e))
 
 
 def unchecked_memberships(model):
     """x -> memberships that never raise; the simulator flags region exits itself."""
     return lambda x: model.memberships_from_premises(model.premises(x))
+
+
+def clipped_memberships(model):
+    """x -> memberships with the premises clipped to their bounds (always convex).
+
+    Outside the model's premise bounds the blend stays a convex combination
+    of the designed gains instead of extrapolating them.
+    """
+    lo, hi = np.asarray(model.bounds, float).T
+    return lambda x: model.memberships_from_premises(np.clip(model.premises(x), lo, hi))

@@ -10,6 +10,7 @@ are in :mod:`tspaper.arm.models`.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -20,9 +21,10 @@ from ..ts.region import Region
 from . import dynamics
 from .models import gravity_model, trapezoid_model
 from .params import PAPER_PARAMS
+from .trajectory import DEFAULT_PATH, LPath
 
 __all__ = ["RegulatorDesign", "certified_design", "set_point_design", "regulator_problem",
-           "legacy_design", "tracking_design", "torque_limits", "REGULATOR_REGION",
+           "legacy_design", "tracking_design", "path_design", "path_designs", "torque_limits", "REGULATOR_REGION",
            "REGULATOR_ALPHA", "POLE_DISK", "SAMPLE_PERIOD", "TORQUE_MARGIN", "REGULATOR_SHAPE",
            "ellipsoid_extents", "boundary_states", "regulation_runs", "compare_model_forms",
            "tradeoff_curves", "INITIAL_ANGLES", "UltimateBound", "friction_ultimate_bound",
@@ -162,6 +164,49 @@ def certified_design(params=PAPER_PARAMS) -> RegulatorDesign:
     ellipsoid inside the region and as large as these allow.
     """
     return set_point_design(params, (0.0, 0.0))
+
+
+def path_design(params=PAPER_PARAMS, path: LPath = DEFAULT_PATH,
+                alpha: float = REGULATOR_ALPHA) -> RegulatorDesign:
+    """The certified regulator for the start of ``path``: the T-S gains for tracking it.
+
+    :func:`set_point_design` at the first reference point. Its region
+    |q − q*| <= 1.5 rad, |q̇| <= 3 rad/s covers the whole L-path, whose
+    angles stay within 0.3 rad of its start.
+
+    Raises
+    ------
+    InfeasibleLMI, LMINumericalError
+        If the design is not certified at ``alpha``.
+    """
+    design = path_designs(params, path, (alpha,))[alpha]
+    if isinstance(design, Exception):
+        raise design
+    return design
+
+
+@lru_cache(maxsize=8)
+def path_designs(params=PAPER_PARAMS, path: LPath = DEFAULT_PATH,
+                 alphas: tuple = (REGULATOR_ALPHA,)) -> dict:
+    """:func:`path_design` for several decay rates, with the LMIs compiled once.
+
+    Returns
+    -------
+    dict
+        alpha -> RegulatorDesign, or the exception (InfeasibleLMI or
+        LMINumericalError) that the solve ended with.
+    """
+    from ..ts.lmi import InfeasibleLMI, LMINumericalError
+
+    xs = np.r_[path.reference(np.array([0.0]), params).q[0], 0.0, 0.0]
+    prob, offset, limit = regulator_problem(params, xs[:2])
+    out = {}
+    for a in alphas:
+        try:
+            out[a] = RegulatorDesign(prob.solve(a), xs, offset, limit, SAMPLE_PERIOD, 1.0)
+        except (InfeasibleLMI, LMINumericalError) as exc:
+            out[a] = exc
+    return out
 
 
 def legacy_design(params=PAPER_PARAMS, alpha: float = CERTIFIED_ALPHA,

@@ -37,6 +37,11 @@ __all__ = [
     "PREMISE_NAMES",
     "sine_slope",
     "error_premise_variables",
+    "bias_and_mass",
+    "configuration_terms",
+    "accelerations",
+    "MATH_BACKEND",
+    "NUMPY_BACKEND",
 ]
 
 PREMISE_NAMES = tuple(f"z{i}" for i in range(1, 12))
@@ -159,16 +164,16 @@ def inverse_dynamics(q: ArrayLike, dq: ArrayLike, ddq: ArrayLike, params) -> NDA
     >>> inverse_dynamics([0, 0], [0, 0], [0, 0], PAPER_PARAMS)
     array([0., 0.])
     """
+    coeffs, k1, k2 = params.coefficients, params.k1, params.k2
     if _is_single(q, dq, ddq, sizes=(2, 2, 2)):
-        return np.array(_inverse_dynamics_scalar(*map(float, q), *map(float, dq),
-                                                 *map(float, ddq), params))
+        (q1, q2), (w1, w2), (v1, v2) = (map(float, v) for v in (q, dq, ddq))
+        h1, h2, m11, m12, m22 = bias_and_mass(q1, q2, w1, w2, coeffs, k1, k2)
+        return np.array([m11 * v1 + m12 * v2 + h1, m12 * v1 + m22 * v2 + h2])
     q, dq, ddq = (np.asarray(v, dtype=float) for v in (q, dq, ddq))
-    M = mass_matrix(q, params)
-    C = coriolis_matrix(q, dq, params)
-    k = np.array([params.k1, params.k2])
-    return (np.einsum("...ij,...j->...i", M, ddq)
-            + np.einsum("...ij,...j->...i", C, dq) + k * dq
-            + gravity_torque(q, params))
+    h1, h2, m11, m12, m22 = bias_and_mass(q[..., 0], q[..., 1], dq[..., 0], dq[..., 1],
+                                          coeffs, k1, k2, NUMPY_BACKEND)
+    v1, v2 = ddq[..., 0], ddq[..., 1]
+    return np.stack(np.broadcast_arrays(m11 * v1 + m12 * v2 + h1, m12 * v1 + m22 * v2 + h2), -1)
 
 
 def forward_dynamics(x: ArrayLike, tau: ArrayLike, params) -> NDArray:
@@ -192,52 +197,75 @@ def forward_dynamics(x: ArrayLike, tau: ArrayLike, params) -> NDArray:
     >>> forward_dynamics([0, 0, 0, 0], [0, 0], PAPER_PARAMS)
     array([0., 0., 0., 0.])
     """
+    coeffs, k1, k2 = params.coefficients, params.k1, params.k2
     if _is_single(x, tau, sizes=(4, 2)):
-        return np.array(_forward_dynamics_scalar(*map(float, x), *map(float, tau), params))
+        q1, q2, dq1, dq2 = map(float, x)
+        return np.array((dq1, dq2, *accelerations(q1, q2, dq1, dq2, float(tau[0]),
+                                                  float(tau[1]), coeffs, k1, k2)))
     q1, q2, dq1, dq2 = _split(x)
     tau = np.asarray(tau, dtype=float)
-    a1, a2, a3, a4, a5 = lumped_coefficients(params)
-    c, s = np.cos(q2), np.sin(q2)
-    s12 = np.sin(q1 + q2)
-    m11 = a1 + 2 * a2 * c
-    m12 = a3 + a2 * c
-    rhs1 = (tau[..., 0] + a2 * s * (2 * dq1 * dq2 + dq2 * dq2)
-            - params.k1 * dq1 - a4 * np.sin(q1) - a5 * s12)
-    rhs2 = tau[..., 1] - a2 * s * dq1 * dq1 - params.k2 * dq2 - a5 * s12
-    inv_det = 1.0 / (m11 * a3 - m12 * m12)
-    ddq1 = (a3 * rhs1 - m12 * rhs2) * inv_det
-    ddq2 = (m11 * rhs2 - m12 * rhs1) * inv_det
+    ddq1, ddq2 = accelerations(q1, q2, dq1, dq2, tau[..., 0], tau[..., 1], coeffs, k1, k2,
+                               NUMPY_BACKEND)
     return np.stack(np.broadcast_arrays(dq1, dq2, ddq1, ddq2), -1)
 
 
-def _inverse_dynamics_scalar(q1, q2, dq1, dq2, ddq1, ddq2, params):
-    """Same formulas as :func:`inverse_dynamics` on Python floats (fast path)."""
-    a1, a2, a3, a4, a5 = lumped_coefficients(params)
-    c, s = math.cos(q2), math.sin(q2)
-    s12 = math.sin(q1 + q2)
-    m11, m12 = a1 + 2 * a2 * c, a3 + a2 * c
-    tau1 = (m11 * ddq1 + m12 * ddq2 - a2 * s * (2 * dq1 * dq2 + dq2 * dq2)
-            + params.k1 * dq1 + a4 * math.sin(q1) + a5 * s12)
-    tau2 = m12 * ddq1 + a3 * ddq2 + a2 * s * dq1 * dq1 + params.k2 * dq2 + a5 * s12
-    return tau1, tau2
+def bias_and_mass(q1, q2, dq1, dq2, coeffs, k1, k2, xp=MATH_BACKEND) -> tuple:
+    """h = C(q, dq) dq + K dq + G(q) and the entries (m11, m12, m22) of M(q).
+
+    The one place where the equations of motion of eq. (2) are written out;
+    :func:`forward_dynamics`, :func:`inverse_dynamics` and the simulators
+    call it. It runs on floats (``xp = MATH_BACKEND``, the fast path of a
+    single run) and on numpy arrays of any common shape
+    (``xp = NUMPY_BACKEND``: a batch of arms, whose ``coeffs``, ``k1`` and
+    ``k2`` may be arrays too).
+
+    Parameters
+    ----------
+    q1, q2, dq1, dq2 : float or ndarray
+    coeffs : tuple
+        The lumped coefficients (a1, …, a5) of
+        :func:`tspaper.arm.params.lumped_coefficients`.
+    k1, k2 : float or ndarray
+        Viscous coefficients.
+    xp : namespace with ``sin`` and ``cos``
+
+    Returns
+    -------
+    (h1, h2, m11, m12, m22)
+    """
+    return _bias_from(configuration_terms(q1, q2, coeffs, xp), dq1, dq2, k1, k2)
 
 
-def _net_torques_scalar(q1, q2, dq1, dq2, tau1, tau2, params):
-    """τ − C dq − K dq − G and the entries (m11, m12, m22) of M(q), on floats."""
-    a1, a2, a3, a4, a5 = lumped_coefficients(params)
-    c, s = math.cos(q2), math.sin(q2)
-    s12 = math.sin(q1 + q2)
-    rhs1 = (tau1 + a2 * s * (2 * dq1 * dq2 + dq2 * dq2)
-            - params.k1 * dq1 - a4 * math.sin(q1) - a5 * s12)
-    rhs2 = tau2 - a2 * s * dq1 * dq1 - params.k2 * dq2 - a5 * s12
-    return rhs1, rhs2, a1 + 2 * a2 * c, a3 + a2 * c, a3
+def configuration_terms(q1, q2, coeffs, xp=MATH_BACKEND) -> tuple:
+    """The angle-dependent part of :func:`bias_and_mass`: (a2 sin q2, G1, G2, m11, m12, m22).
+
+    Split out so that a simulator evaluating friction and the first RK4
+    stage at the same angles computes the trigonometry once.
+    """
+    a1, a2, a3, a4, a5 = coeffs
+    c, s = xp.cos(q2), xp.sin(q2)
+    g12 = a5 * xp.sin(q1 + q2)
+    return a2 * s, a4 * xp.sin(q1) + g12, g12, a1 + 2 * a2 * c, a3 + a2 * c, a3
 
 
-def _forward_dynamics_scalar(q1, q2, dq1, dq2, tau1, tau2, params):
-    """Same formulas as :func:`forward_dynamics` on Python floats (fast path)."""
-    rhs1, rhs2, m11, m12, m22 = _net_torques_scalar(q1, q2, dq1, dq2, tau1, tau2, params)
+def _bias_from(conf, dq1, dq2, k1, k2) -> tuple:
+    a2s, g1, g2, m11, m12, m22 = conf
+    h1 = -a2s * (2 * dq1 * dq2 + dq2 * dq2) + k1 * dq1 + g1
+    h2 = a2s * dq1 * dq1 + k2 * dq2 + g2
+    return h1, h2, m11, m12, m22
+
+
+def accelerations(q1, q2, dq1, dq2, tau1, tau2, coeffs, k1, k2, xp=MATH_BACKEND,
+                  conf=None) -> tuple:
+    """Joint accelerations M(q)⁻¹ (τ − h), on floats or arrays (see :func:`bias_and_mass`).
+
+    ``conf`` may pass :func:`configuration_terms` at (q1, q2), already computed.
+    """
+    conf = configuration_terms(q1, q2, coeffs, xp) if conf is None else conf
+    h1, h2, m11, m12, m22 = _bias_from(conf, dq1, dq2, k1, k2)
+    r1, r2 = tau1 - h1, tau2 - h2
     inv_det = 1.0 / (m11 * m22 - m12 * m12)
-    return (dq1, dq2, (m22 * rhs1 - m12 * rhs2) * inv_det, (m11 * rhs2 - m12 * rhs1) * inv_det)
+    return (m22 * r1 - m12 * r2) * inv_det, (m11 * r2 - m12 * r1) * inv_det
 
 
 def premise_variables(x: ArrayLike, params) -> NDArray:

@@ -18,12 +18,12 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
 
 from . import dynamics
-from .friction import DEFAULT_FRICTION, Stribeck
+from .friction import DEFAULT_FRICTION, NO_FRICTION, Stribeck
 from .params import PAPER_PARAMS
 from .trajectory import DEFAULT_PATH, LPath
 
-__all__ = ["Response", "regulate", "regulate_sampled", "SimResult", "simulate", "compare",
-           "RATE", "SUBSTEPS"]
+__all__ = ["Response", "regulate", "regulate_sampled", "SimResult", "SensorNoise", "simulate",
+           "compare", "rk4_step", "RATE", "SUBSTEPS"]
 
 #: Controller sampling rate (Hz) and RK4 plant steps per sample.
 RATE = 1000.0
@@ -86,6 +86,7 @@ def regulate_sampled(control: Callable[[NDArray], NDArray], x0: ArrayLike, t_fin
     n = int(round(t_final * rate)) + 1
     lim = None if torque_limit is None else np.asarray(torque_limit, float)
     off = np.zeros(2) if offset is None else np.asarray(offset, float)
+    fr = NO_FRICTION if friction is None else friction
     X = np.empty((n, 4))
     U = np.empty((n, 2))
     x = [float(v) for v in np.asarray(x0, float)]
@@ -100,17 +101,36 @@ def regulate_sampled(control: Callable[[NDArray], NDArray], x0: ArrayLike, t_fin
             break
         tau1, tau2 = float(u[0]), float(u[1])
         for _ in range(substeps):
-            tf1 = tf2 = 0.0
-            if friction is not None and friction.active:
-                tf1, tf2, st1, st2 = _friction(x, tau1, tau2, friction, params)
-                if st1:
-                    x[2] = 0.0
-                if st2:
-                    x[3] = 0.0
-            x = _plant_step(x, tau1, tau2, tf1, tf2, h, params)
+            x = _step(x, tau1, tau2, fr, params, h)[0]
         if not all(math.isfinite(v) for v in x):
             raise RuntimeError(f"state became non-finite at t = {k * dt:.3f} s")
     return Response(np.arange(n) * dt, X, U)
+
+
+@dataclass(frozen=True)
+class SensorNoise:
+    """Gaussian noise on the state the controller measures (the plant is not affected).
+
+    Attributes
+    ----------
+    sigma : tuple of 4 floats
+        Standard deviations on q1, q2 (rad) and dq1, dq2 (rad/s).
+    seed : int
+        The noise sequence is deterministic in the seed.
+    """
+
+    sigma: tuple = (0.0, 0.0, 0.0, 0.0)
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        if len(self.sigma) != 4 or any(not s >= 0 for s in self.sigma):
+            raise ValueError(f"sigma must be 4 non-negative numbers, got {self.sigma}")
+
+    def stream(self, arms: int = 1) -> Callable[[], NDArray]:
+        """A draw function returning (arms, 4) samples, one call per controller sample."""
+        rng = np.random.default_rng(self.seed)
+        sigma = np.asarray(self.sigma, float)
+        return lambda: rng.standard_normal((arms, 4)) * sigma
 
 
 @dataclass(frozen=True)
@@ -126,6 +146,9 @@ class SimResult:
         max |u_i| (N m).
     effort : float
         ∫ ‖u‖² dt (N² m² s).
+    corrective_effort : float
+        ∫ ‖u − τ_d‖² dt, τ_d the model torque of the reference: the effort
+        spent beyond what the nominal arm needs to follow the path.
     left_region : bool
         Whether the state left ``region`` (if one was given).
     name : str
@@ -140,6 +163,7 @@ class SimResult:
     rmse: dict
     peak_torque: float
     effort: float
+    corrective_effort: float
     left_region: bool
     name: str
 
@@ -148,34 +172,56 @@ class SimResult:
         return self.x - self.x_d
 
 
-def _plant_step(x, tau1, tau2, tf1, tf2, h, p):
-    """One RK4 step of the arm with torques and friction held (floats)."""
-    f = dynamics._forward_dynamics_scalar
-    a, b = tau1 - tf1, tau2 - tf2
+def rk4_step(x, tau1, tau2, h, coeffs, k1, k2, xp=dynamics.MATH_BACKEND, conf=None) -> tuple:
+    """One RK4 step of the arm with the torques held.
+
+    ``x = (q1, q2, dq1, dq2)`` holds floats (a single run) or arrays (a batch,
+    :mod:`tspaper.arm.batch`); ``tau1, tau2`` are the torques net of dry
+    friction; ``coeffs, k1, k2`` as in :func:`tspaper.arm.dynamics.bias_and_mass`;
+    ``conf`` optionally the :func:`~tspaper.arm.dynamics.configuration_terms`
+    at the start. The single-run and the batched simulators share this function.
+    """
+    f = dynamics.accelerations
     q1, q2, w1, w2 = x
-    _, _, k1c, k1d = f(q1, q2, w1, w2, a, b, p)
+    k1c, k1d = f(q1, q2, w1, w2, tau1, tau2, coeffs, k1, k2, xp, conf)
     hh = 0.5 * h
     v1, v2 = w1 + hh * k1c, w2 + hh * k1d
-    _, _, k2c, k2d = f(q1 + hh * w1, q2 + hh * w2, v1, v2, a, b, p)
+    k2c, k2d = f(q1 + hh * w1, q2 + hh * w2, v1, v2, tau1, tau2, coeffs, k1, k2, xp)
     u1, u2 = w1 + hh * k2c, w2 + hh * k2d
-    _, _, k3c, k3d = f(q1 + hh * v1, q2 + hh * v2, u1, u2, a, b, p)
+    k3c, k3d = f(q1 + hh * v1, q2 + hh * v2, u1, u2, tau1, tau2, coeffs, k1, k2, xp)
     s1, s2 = w1 + h * k3c, w2 + h * k3d
-    _, _, k4c, k4d = f(q1 + h * u1, q2 + h * u2, s1, s2, a, b, p)
+    k4c, k4d = f(q1 + h * u1, q2 + h * u2, s1, s2, tau1, tau2, coeffs, k1, k2, xp)
     h6 = h / 6
-    return [q1 + h6 * (w1 + 2 * v1 + 2 * u1 + s1), q2 + h6 * (w2 + 2 * v2 + 2 * u2 + s2),
-            w1 + h6 * (k1c + 2 * k2c + 2 * k3c + k4c), w2 + h6 * (k1d + 2 * k2d + 2 * k3d + k4d)]
+    return (q1 + h6 * (w1 + 2 * v1 + 2 * u1 + s1), q2 + h6 * (w2 + 2 * v2 + 2 * u2 + s2),
+            w1 + h6 * (k1c + 2 * k2c + 2 * k3c + k4c), w2 + h6 * (k1d + 2 * k2d + 2 * k3d + k4d))
 
 
 def _friction(x, tau1, tau2, friction: Stribeck, p):
     """Friction torques and stuck flags at state x (floats)."""
-    net1, net2, m11, m12, m22 = dynamics._net_torques_scalar(*x, tau1, tau2, p)
+    h1, h2, m11, m12, m22 = dynamics.bias_and_mass(*x, p.coefficients, p.k1, p.k2)
     det = m11 * m22 - m12 * m12
-    return friction.torques(x[2], x[3], net1, net2, (m22 / det, -m12 / det, m11 / det))
+    return friction.torques(x[2], x[3], tau1 - h1, tau2 - h2,
+                            (m22 / det, -m12 / det, m11 / det))
+
+
+def _step(x, tau1, tau2, friction, p, h):
+    """Friction, Karnopp reset and one RK4 step (floats); returns x, tf1, tf2, st1, st2."""
+    tf1 = tf2 = 0.0
+    st1 = st2 = False
+    if friction.active:
+        tf1, tf2, st1, st2 = _friction(x, tau1, tau2, friction, p)
+        if st1 or st2:
+            x = [0.0 if st1 and i == 2 else 0.0 if st2 and i == 3 else v
+                 for i, v in enumerate(x)]
+    x = rk4_step(x, tau1 - tf1, tau2 - tf2, h, p.coefficients, p.k1, p.k2)
+    return x, tf1, tf2, st1, st2
 
 
 def simulate(controller, *, params=PAPER_PARAMS, path: LPath = DEFAULT_PATH,
              friction: Stribeck = DEFAULT_FRICTION, rate: float = RATE,
-             substeps: int = SUBSTEPS, region=None) -> SimResult:
+             substeps: int = SUBSTEPS, region=None,
+             torque_limit: ArrayLike | None = None,
+             noise: SensorNoise | None = None) -> SimResult:
     """Run ``controller`` on the arm along ``path`` (sampled data, ZOH).
 
     Parameters
@@ -195,11 +241,19 @@ def simulate(controller, *, params=PAPER_PARAMS, path: LPath = DEFAULT_PATH,
         joint found stuck has its rate reset to zero (Karnopp).
     region : Region, optional
         Flag the run if the state leaves it.
+    torque_limit : array_like (2,), optional
+        Saturate the applied torques at ±limit.
+    noise : SensorNoise, optional
+        Measurement noise added to the state the controller sees.
 
     Raises
     ------
     RuntimeError
         If the state becomes non-finite (an unstable closed loop).
+
+    See Also
+    --------
+    tspaper.arm.batch.simulate_batch : the same loop for many arms at once.
     """
     if rate <= 0 or substeps < 1:
         raise ValueError("rate must be positive and substeps >= 1")
@@ -215,31 +269,32 @@ def simulate(controller, *, params=PAPER_PARAMS, path: LPath = DEFAULT_PATH,
     ST = np.zeros((n, 2), bool)
     controller.prepare(ref)
     x = [float(v) for v in xd[0]]
+    lim = None if torque_limit is None else np.asarray(torque_limit, float)
+    draw = None if noise is None else noise.stream(1)
     for k in range(n):
         X[k] = x
-        u = controller(k, X[k], ref, dt)
+        u = controller(k, X[k] if draw is None else X[k] + draw()[0], ref, dt)
+        if lim is not None:
+            u = np.clip(u, -lim, lim)
         U[k] = u
         tau1, tau2 = float(u[0]), float(u[1])
         if k == n - 1:
             break
         for j in range(substeps):
-            tf1, tf2, st1, st2 = _friction(x, tau1, tau2, friction, params)
-            if st1:
-                x[2] = 0.0
-            if st2:
-                x[3] = 0.0
+            x, tf1, tf2, st1, st2 = _step(x, tau1, tau2, friction, params, h)
             if j == 0:
                 TF[k] = tf1, tf2
                 ST[k] = st1, st2
-            x = _plant_step(x, tau1, tau2, tf1, tf2, h, params)
         if not all(math.isfinite(v) for v in x):
             raise RuntimeError(f"{getattr(controller, 'name', 'controller')}: state became "
                                f"non-finite at t = {t[k]:.3f} s (unstable closed loop)")
     err = X - xd
     rmse = dict(zip(("q1", "q2", "dq1", "dq2"), np.sqrt(np.mean(err**2, axis=0)).tolist()))
     left = bool(region is not None and not np.all(region.contains(X)))
+    du = U - dynamics.inverse_dynamics(ref.q, ref.dq, ref.ddq, params)
     return SimResult(t, X, xd, U, TF, ST, rmse, float(np.abs(U).max()),
-                     float(np.sum(np.sum(U**2, 1)[:-1]) * dt), left,
+                     float(np.sum(np.sum(U**2, 1)[:-1]) * dt),
+                     float(np.sum(np.sum(du**2, 1)[:-1]) * dt), left,
                      getattr(controller, "name", "controller"))
 
 

@@ -87,15 +87,15 @@ def membership_pairing(model, table: Sequence[Sequence[int]],
     return {"pairs_with": index, "consistent": bool(np.all(index == np.arange(len(table))))}
 
 
-def printed_pid(params=PAPER_PARAMS, gravity_compensation: bool = False) -> PID:
+def printed_pid(params=PAPER_PARAMS, compensation: str = "none") -> PID:
     """The paper's PID: K_P = −81.5, K_I = −6.34, K_D = −124.5 for e = q − q_d.
 
     With e = q_d − q, as :class:`tspaper.arm.controllers.PID` defines it, the
-    same law has the opposite signs.
+    same law has the opposite signs. ``compensation`` as in
+    :class:`~tspaper.arm.controllers.PID`.
     """
     g = printed.PID_GAINS
-    return PID(-g["KP"], -g["KI"], -g["KD"], params=params,
-               gravity_compensation=gravity_compensation)
+    return PID(-g["KP"], -g["KI"], -g["KD"], params=params, compensation=compensation)
 
 
 def standard_controllers(params=PAPER_PARAMS, design=None) -> dict[str, Callable[[], object]]:

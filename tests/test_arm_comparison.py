@@ -1,0 +1,170 @@
+"""The fair-comparison machinery: families, frontiers, payload, sampling, Monte Carlo.
+
+These tests check the computation, never which controller wins.
+"""
+
+import numpy as np
+import pytest
+
+from tspaper.arm import PAPER_PARAMS as P
+from tspaper.arm import batch, comparison as cmp, controllers, dynamics, simulate
+from tspaper.arm.trajectory import LPath
+
+SHORT = LPath(t_rest=0.1, t_segment=0.3)
+
+
+@pytest.fixture(scope="module")
+def setup():
+    return cmp.Setup(path=SHORT)
+
+
+def test_pareto_front_keeps_exactly_the_non_dominated_points():
+    cost = [1.0, 2.0, 2.0, 3.0, 4.0, np.nan, 0.5]
+    err = [5.0, 3.0, 4.0, 3.0, 1.0, 0.1, np.inf]
+    front = cmp.pareto_front(cost, err)
+    assert front.tolist() == [0, 1, 4]
+    # Brute force: i is on the front iff no j is at least as good in both and better in one.
+    c, e = np.array(cost), np.array(err)
+    ok = np.isfinite(c) & np.isfinite(e)
+    brute = [i for i in range(len(c)) if ok[i] and not any(
+        ok[j] and c[j] <= c[i] and e[j] <= e[i] and (c[j] < c[i] or e[j] < e[i])
+        for j in range(len(c)))]
+    assert sorted(front.tolist()) == brute
+
+
+def test_pareto_front_of_random_points_matches_brute_force():
+    rng = np.random.default_rng(1)
+    c, e = rng.random(60), rng.random(60)
+    front = set(cmp.pareto_front(c, e).tolist())
+    for i in range(60):
+        dominated = np.any((c <= c[i]) & (e <= e[i]) & ((c < c[i]) | (e < e[i])))
+        assert (i in front) == (not dominated)
+
+
+def test_pid_gains_place_a_triple_pole_at_minus_omega():
+    q = np.array([1.3, -1.7])
+    kp, ki, kd = controllers.pid_gains(P, 7.0, q)
+    m = np.diagonal(dynamics.mass_matrix(q, P))
+    for j in range(2):
+        roots = np.roots([m[j], kd[j], kp[j], ki[j]])
+        np.testing.assert_allclose(roots, -7.0, atol=1e-3)
+
+
+def test_lqr_schedule_stabilises_every_linearisation(setup):
+    t = np.arange(0, SHORT.duration, 1e-3)
+    ref = SHORT.reference(t, P)
+    times, K = controllers.lqr_schedule(P, ref, 10.0, every=100)
+    A, B = controllers.reference_linearisation(P, ref)
+    idx = np.searchsorted(t, times)
+    for i, k in zip(idx, K):
+        assert np.linalg.eigvals(A[i] - B[i] @ k).real.max() < 0
+
+
+def test_linearisation_matches_the_response_to_a_small_error():
+    t = np.array([0.0, 0.25])
+    ref = SHORT.reference(t, P)
+    A, B = controllers.reference_linearisation(P, ref)
+    e = np.array([1e-4, -2e-4, 3e-4, 1e-4])
+    ff = (dynamics.inverse_dynamics(ref.q, ref.dq, ref.ddq, P)
+          - dynamics.gravity_torque(ref.q, P))
+    x = ref.x[1] + e
+    f = dynamics.forward_dynamics(x, ff[1] + dynamics.gravity_torque(x[:2], P), P)
+    f0 = dynamics.forward_dynamics(ref.x[1], ff[1] + dynamics.gravity_torque(ref.q[1], P), P)
+    np.testing.assert_allclose(f - f0, A[1] @ e, atol=1e-6)
+
+
+def test_lqr_tracking_interpolates_its_schedule():
+    ref = SHORT.reference(np.arange(0, SHORT.duration, 1e-3), P)
+    K = np.stack([np.full((2, 4), 1.0), np.full((2, 4), 3.0)])
+    ctl = controllers.LQRTracking(P, np.array([0.0, 0.5]), K)
+    ctl.prepare(ref)
+    np.testing.assert_allclose(ctl._K[250], 2.0)
+    np.testing.assert_allclose(ctl._K[700], 3.0)
+
+
+def test_tip_payload_moves_mass_centre_and_inertia_as_physics_says():
+    p = cmp.with_tip_payload(P, 1.5)
+    assert p.m2 == pytest.approx(P.m2 + 1.5)
+    assert p.m2 * p.r2 == pytest.approx(P.m2 * P.r2 + 1.5 * P.L2)
+    # Inertia about joint 2 adds m L2².
+    assert p.I2 + p.m2 * p.r2**2 == pytest.approx(P.I2 + P.m2 * P.r2**2 + 1.5 * P.L2**2)
+    assert cmp.with_tip_payload(P, 0.0) == P
+    with pytest.raises(ValueError, match="non-negative"):
+        cmp.with_tip_payload(P, -1.0)
+
+
+def test_the_arm_sample_is_seeded_and_inside_its_ranges():
+    a, b, c = cmp.sample_arms(40, seed=5), cmp.sample_arms(40, seed=5), cmp.sample_arms(40, 6)
+    np.testing.assert_array_equal(a.arms.k1, b.arms.k1)
+    assert not np.array_equal(a.arms.k1, c.arms.k1)
+    ts = a.arms.tau_s
+    assert ts.min() >= 1.0 and ts.max() <= 3.0
+    assert np.all(a.arms.tau_c <= ts)
+    m1 = np.array([p.m1 for p in a.arms.params])
+    assert m1.min() >= 0.8 * P.m1 and m1.max() <= 1.2 * P.m1
+    with pytest.raises(ValueError):
+        cmp.sample_arms(0)
+
+
+def test_a_stack_runs_each_part_as_if_alone():
+    pid = lambda: controllers.PID(*controllers.pid_gains(P, 10.0, [1.3, -1.7]), params=P,
+                                  compensation="gravity")
+    ct = lambda: controllers.ComputedTorque(P, omega=15.0)
+    stack = cmp.Stack([(pid(), 2), (ct(), 1)])
+    res = stack.split(batch.simulate_batch(stack, batch.ArmBatch.of(P, size=3), path=SHORT))
+    for part, make in zip(res, (pid, ct)):
+        one = simulate.simulate(make(), path=SHORT)
+        np.testing.assert_allclose(part.rmse[:, 0], one.rmse["q1"], rtol=1e-12)
+
+
+def test_every_family_builds_and_runs_at_two_knob_values(setup):
+    for name, fam in cmp.FAMILIES.items():
+        knob = np.array(fam.grid[:2])
+        res = cmp._run(setup, {name: knob})[name]
+        assert res.size == 2 and np.all(np.isfinite(res.rmse)), name
+
+
+def test_fair_comparison_picks_the_best_point_within_the_budget(setup):
+    fc = cmp.fair_comparison(setup)
+    for n, fr in fc.frontiers.items():
+        fixed = cmp.FAMILIES[n].fixed
+        if fixed is not None:
+            assert fc.knob[n] == pytest.approx(fixed)
+            continue
+        within = fr.cost() <= fc.level
+        if within.any():
+            assert fc.error(n) == pytest.approx(fr.error[within].min())
+            assert fc.runs[n].corrective_effort[0] <= fc.level
+    assert fc.ratio(cmp.REFERENCE_FAMILY) == 1.0
+    summary = cmp.fair_summary(fc)
+    assert summary["effort_level"] == fc.level
+    assert set(summary["families"]) == set(cmp.FAMILIES)
+
+
+def test_monte_carlo_is_the_same_in_one_or_two_processes(setup):
+    sample = cmp.sample_arms(6, seed=1)
+    knob = {"pid+FF": 10.0, "ts-old": 1.0}
+    cond = {"1 kHz": (1000.0, True), "250 Hz": (250.0, False)}
+    a = cmp.monte_carlo(setup, knob, sample, cond, processes=2)
+    b = cmp.monte_carlo(setup, knob, sample, cond, processes=1)
+    for c in cond:
+        for n in knob:
+            np.testing.assert_array_equal(a[c][n].rmse, b[c][n].rmse)
+    s = cmp.monte_carlo_summary(a)
+    assert s["1 kHz"]["pid+FF"]["runs"] == 6
+    assert 0.0 <= s["250 Hz"]["ts-old"]["within_tolerance"] <= 1.0
+
+
+def test_every_controller_sees_the_same_noise_on_the_same_arm(setup):
+    sample = cmp.sample_arms(3, seed=2)
+    build = lambda: cmp.FAMILIES["pid+G"].build(setup, np.array([8.0]))
+    twin = cmp.Stack([(build(), 3), (build(), 3)])
+    res = twin.split(batch.simulate_batch(twin, cmp._tile(sample.arms, 2), model=P, path=SHORT,
+                                          noise=setup.noise, noise_period=3))
+    np.testing.assert_array_equal(res[0].rmse, res[1].rmse)
+    alone = cmp._run(setup, {"pid+G": 8.0}, sample.arms)["pid+G"]
+    np.testing.assert_array_equal(alone.rmse, res[0].rmse)
+    # Without a common period the two copies would see different noise.
+    free = twin.split(batch.simulate_batch(twin, cmp._tile(sample.arms, 2), model=P,
+                                           path=SHORT, noise=setup.noise))
+    assert not np.array_equal(free[0].rmse, free[1].rmse)

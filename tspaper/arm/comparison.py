@@ -1,0 +1,541 @@
+"""A fair comparison of tracking controllers: equal knowledge, equal effort, many arms.
+
+Each controller *family* is a law with one tuning knob (a gain scale or a
+bandwidth). :func:`frontiers` sweeps every knob on the nominal arm and
+:func:`pareto_front` keeps the non-dominated points of tracking error
+against effort; :func:`fair_comparison` compares the families at the
+effort of the certified T-S design, and picks each family's operating
+point there; :func:`monte_carlo` runs those operating points on the same
+seeded sample of perturbed arms (:func:`sample_arms`). Everything runs on
+the batched simulator, :mod:`tspaper.arm.batch`, with all families stacked
+in one batch (:class:`Stack`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property, lru_cache
+from typing import Callable, Mapping
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..ts.region import Region
+from . import designs
+from .batch import ArmBatch, BatchResult, simulate_batch
+from .controllers import (PID, ComputedTorque, LQRTracking, PDCTracking, clipped_memberships,
+                          lqr_schedule, pid_gains, unchecked_memberships)
+from .friction import DEFAULT_FRICTION, Stribeck
+from .params import PAPER_PARAMS, RobotParams
+from .simulate import SensorNoise
+from .trajectory import DEFAULT_PATH, LPath
+
+__all__ = ["Setup", "Family", "FAMILIES", "Stack", "Frontier", "frontiers", "pareto_front",
+           "FairComparison", "fair_comparison", "with_tip_payload",
+           "ArmSample", "sample_arms", "monte_carlo", "CONDITIONS", "TOLERANCE",
+           "REFERENCE_FAMILY", "tracking_error", "SENSOR_NOISE", "PLANT_STEP", "fair_summary",
+           "monte_carlo_summary"]
+
+#: The family whose designed operating point sets the effort level.
+REFERENCE_FAMILY = "ts"
+#: RMSE tolerance (rad) on each joint angle for a run to count as tracking.
+TOLERANCE = 1e-2
+#: Monte Carlo conditions: (controller rate in Hz, saturate at the torque limits).
+CONDITIONS = {
+    "1 kHz, saturated": (1000.0, True),
+    "1 kHz, unsaturated": (1000.0, False),
+    "500 Hz, saturated": (500.0, True),
+    "250 Hz, saturated": (250.0, True),
+}
+#: Plant step (s) in every condition: the RK4 step does not change with the rate.
+PLANT_STEP = 1e-3
+#: Measurement noise of the comparison: the quantisation noise of a 16-bit encoder
+#: (2π/2¹⁶/√12 rad) on the angles, and 0.01 rad/s on a filtered velocity estimate.
+SENSOR_NOISE = SensorNoise(sigma=(2.8e-5, 2.8e-5, 1e-2, 1e-2), seed=11)
+
+
+def tracking_error(rmse: ArrayLike) -> NDArray:
+    """Joint-angle tracking error sqrt(RMSE_q1² + RMSE_q2²) from (..., 4) RMSE rows."""
+    rmse = np.asarray(rmse, float)
+    return np.hypot(rmse[..., 0], rmse[..., 1])
+
+
+@dataclass(frozen=True)
+class Setup:
+    """What every controller may know, and the nominal test conditions.
+
+    Attributes
+    ----------
+    params : RobotParams
+        The nominal model (the plant of the frontiers, the controllers' model always).
+    path : LPath
+    noise : SensorNoise or None
+        Measurement noise, the same sequence for every controller.
+    friction : Stribeck
+        Friction of the nominal arm (the Monte Carlo draws its own).
+    new : RegulatorDesign
+        The certified regulator at the path start (:func:`designs.path_design`).
+    old : PDCDesign
+        The first version's tracking gains (:func:`designs.tracking_design`).
+    """
+
+    params: RobotParams = PAPER_PARAMS
+    path: LPath = DEFAULT_PATH
+    noise: SensorNoise | None = SENSOR_NOISE
+    friction: Stribeck = DEFAULT_FRICTION
+
+    @cached_property
+    def new(self):
+        return designs.path_design(self.params, self.path)
+
+    def designs(self, alphas: tuple) -> dict:
+        """Certified T-S designs at the path start for several decay rates."""
+        return designs.path_designs(self.params, self.path, alphas)
+
+    @cached_property
+    def old(self):
+        return designs.tracking_design(self.params)
+
+    @cached_property
+    def start(self) -> NDArray:
+        """Joint angles at the start of the path."""
+        return self.path.reference(np.array([0.0]), self.params).q[0]
+
+    @cached_property
+    def certified_region(self) -> Region:
+        """The new design's region, in absolute states: |q − q*| <= 1.5 rad, |q̇| <= 3 rad/s."""
+        box = self.new.region.box + self.new.set_point[:, None]
+        return Region(box, name="certified (path start)")
+
+    @property
+    def torque_limit(self) -> NDArray:
+        return self.new.torque_limit
+
+
+def _pid_family(compensation):
+    def build(setup: Setup, knob: NDArray):
+        kp, ki, kd = pid_gains(setup.params, knob, setup.start)
+        return PID(kp, ki, kd, params=setup.params, compensation=compensation,
+                   name=f"pid+{compensation}")
+    return build
+
+
+def _printed_pid(setup: Setup, knob: NDArray):
+    from ..paper.audit import printed_pid
+
+    p = printed_pid(setup.params)
+    s = np.asarray(knob, float)[:, None]
+    return PID(s * p.kp, s * p.ki, s * p.kd, name="pid")
+
+
+def _ct(setup: Setup, knob: NDArray):
+    return ComputedTorque(setup.params, omega=np.asarray(knob, float)[:, None])
+
+
+@lru_cache(maxsize=64)
+def _lqr_gains(params: RobotParams, path: LPath, omega: float) -> tuple[NDArray, NDArray]:
+    t = np.arange(int(round(path.duration / PLANT_STEP)) + 1) * PLANT_STEP
+    return lqr_schedule(params, path.reference(t, params), omega, every=100)
+
+
+def _lqr(setup: Setup, knob: NDArray):
+    schedules = [_lqr_gains(setup.params, setup.path, float(w)) for w in np.atleast_1d(knob)]
+    return LQRTracking(setup.params, schedules[0][0], np.stack([g for _, g in schedules]))
+
+
+def _ts(setup: Setup, knob: NDArray):
+    found = setup.designs(tuple(float(a) for a in np.atleast_1d(knob)))
+    bad = {a: d for a, d in found.items() if isinstance(d, Exception)}
+    if bad:
+        raise ValueError(f"no certified T-S design at alpha = {sorted(bad)}")
+    d = found[float(np.atleast_1d(knob)[0])]
+    gains = np.stack([found[a].F for a in found])
+    return PDCTracking(setup.params, gains, clipped_memberships(d.model), name="ts",
+                       set_point=d.set_point)
+
+
+def _ts_old(setup: Setup, knob: NDArray):
+    d = setup.old
+    return PDCTracking(setup.params, d.F, unchecked_memberships(d.model), name="ts-old",
+                       scale=np.asarray(knob, float)[:, None, None])
+
+
+@dataclass(frozen=True)
+class Family:
+    """A controller law with one tuning knob.
+
+    Attributes
+    ----------
+    name, label : str
+    knowledge : str
+        The model knowledge the law uses.
+    knob : str
+        What is swept: a gain scale or a bandwidth.
+    grid : tuple of float
+        The swept values.
+    fixed : float or None
+        A value given from outside (printed or designed gains), or None when
+        the operating point is chosen at the reference effort.
+    build : callable
+        ``build(setup, knob_values) -> controller`` with one set of gains per arm.
+    """
+
+    name: str
+    label: str
+    knowledge: str
+    knob: str
+    grid: tuple
+    fixed: float | None
+    build: Callable = field(repr=False)
+
+
+_SCALES = tuple(np.round(np.geomspace(0.25, 4.0, 9), 6))
+_BANDWIDTHS = tuple(np.round(np.geomspace(2.0, 128.0, 13), 6))
+#: Decay rates of the certified T-S family; each point is its own certified design.
+_ALPHAS = (0.2, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0)
+
+FAMILIES: dict[str, Family] = {f.name: f for f in (
+    Family("pid", "PID as printed", "none", "gain scale s", _SCALES, 1.0, _printed_pid),
+    Family("pid+G", "PID + gravity compensation", "G(q)", "bandwidth ω (rad/s)", _BANDWIDTHS,
+           None, _pid_family("gravity")),
+    Family("pid+FF", "PID + the T-S feedforward", "τ_d, G(q)", "bandwidth ω (rad/s)",
+           _BANDWIDTHS, None, _pid_family("feedforward")),
+    Family("ct", "computed torque", "M, C, K, G", "bandwidth ω (rad/s)", _BANDWIDTHS, None, _ct),
+    Family("lqr", "gain-scheduled LQR", "τ_d, G(q), linearisation", "bandwidth ω (rad/s)",
+           _BANDWIDTHS, None, _lqr),
+    Family("ts", "T-S PDC, certified gains", "τ_d, G(q), T-S model", "decay rate α (1/s)",
+           _ALPHAS, designs.REGULATOR_ALPHA, _ts),
+    Family("ts-old", "T-S PDC, first version's gains", "τ_d, G(q), T-S model", "gain scale s",
+           _SCALES, 1.0, _ts_old),
+)}
+
+
+class Stack:
+    """Several batched controllers side by side: each drives its own slice of the batch.
+
+    Parameters
+    ----------
+    parts : sequence of (controller, size)
+    """
+
+    def __init__(self, parts) -> None:
+        self.parts = [c for c, _ in parts]
+        edges = np.cumsum([0] + [int(n) for _, n in parts])
+        self.slices = [slice(a, b) for a, b in zip(edges[:-1], edges[1:])]
+        self.size = int(edges[-1])
+
+    def prepare(self, ref) -> None:
+        for c in self.parts:
+            c.prepare(ref)
+
+    def __call__(self, k, x, ref, dt) -> NDArray:
+        u = np.empty((len(x), 2))
+        for c, sl in zip(self.parts, self.slices):
+            u[sl] = c(k, x[sl], ref, dt)
+        return u
+
+    def split(self, result: BatchResult) -> list[BatchResult]:
+        """Cut a batch result into one per part."""
+        return [result.take(sl) for sl in self.slices]
+
+
+def pareto_front(cost: ArrayLike, error: ArrayLike) -> NDArray:
+    """Indices of the non-dominated points (lower cost and lower error are better).
+
+    A point is dominated if another has cost <= and error <= with one strict.
+    Non-finite points are never on the front. The indices come sorted by cost.
+
+    Examples
+    --------
+    >>> pareto_front([1, 2, 3, 4], [4, 2, 3, 1]).tolist()
+    [0, 1, 3]
+    """
+    c, e = np.asarray(cost, float), np.asarray(error, float)
+    ok = np.isfinite(c) & np.isfinite(e)
+    keep = []
+    for i in np.flatnonzero(ok):
+        dominated = ok & (c <= c[i]) & (e <= e[i]) & ((c < c[i]) | (e < e[i]))
+        if not dominated.any():
+            keep.append(i)
+    keep = np.array(keep, int)
+    return keep[np.lexsort((e[keep], c[keep]))] if len(keep) else keep
+
+
+@dataclass(frozen=True)
+class Frontier:
+    """One family's sweep on the nominal arm: knob values and outcomes."""
+
+    family: str
+    knob: NDArray
+    result: BatchResult
+
+    def cost(self, kind: str = "corrective_effort") -> NDArray:
+        """``"corrective_effort"``, ``"effort"`` or ``"peak_torque"`` of each point."""
+        return getattr(self.result, kind)
+
+    @property
+    def error(self) -> NDArray:
+        return tracking_error(self.result.rmse)
+
+    def front(self, kind: str = "corrective_effort") -> NDArray:
+        """Indices of the Pareto-optimal points, sorted by cost."""
+        return pareto_front(self.cost(kind), self.error)
+
+    def point(self, j: int) -> BatchResult:
+        """The run of swept point ``j`` alone (a batch of one)."""
+        return self.result.take(slice(j, j + 1))
+
+    def best_within(self, budget: float, kind: str = "corrective_effort") -> int | None:
+        """Index of the swept point with the least error among those costing <= ``budget``.
+
+        None if no point is within the budget.
+        """
+        ok = np.flatnonzero(self.cost(kind) <= budget)
+        return None if len(ok) == 0 else int(ok[np.argmin(self.error[ok])])
+
+
+def _run(setup: Setup, picks: Mapping[str, ArrayLike], arms: ArmBatch | None = None, *,
+         rate: float = 1000.0, torque_limit=None, keep: bool = False) -> dict[str, BatchResult]:
+    """Run each family at its knob values, all in one stacked batch.
+
+    Without ``arms``, every run is on the nominal arm; with ``arms``, each
+    family runs one controller (a single knob value) on every arm.
+    """
+    parts, names = [], []
+    for name, knob in picks.items():
+        knob = np.atleast_1d(np.asarray(knob, float))
+        n = len(knob) if arms is None else arms.size
+        parts.append((FAMILIES[name].build(setup, knob), n))
+        names.append(name)
+    stack = Stack(parts)
+    if arms is None:
+        plants, period = ArmBatch.of(setup.params, setup.friction, size=stack.size), 1
+    else:
+        plants, period = _tile(arms, len(parts)), arms.size
+    substeps = max(1, int(round(1.0 / (rate * PLANT_STEP))))
+    res = simulate_batch(stack, plants, model=setup.params, path=setup.path, rate=rate,
+                         substeps=substeps, torque_limit=torque_limit,
+                         region=setup.certified_region, noise=setup.noise,
+                         noise_period=period, keep=keep)
+    return dict(zip(names, stack.split(res)))
+
+
+def _tile(arms: ArmBatch, times: int) -> ArmBatch:
+    rep = lambda v: np.tile(v, times)
+    return ArmBatch(arms.params * times, tuple(rep(c) for c in arms.coeffs), rep(arms.k1),
+                    rep(arms.k2), rep(arms.tau_s), rep(arms.tau_c), rep(arms.v_s),
+                    rep(arms.v_stick))
+
+
+def frontiers(setup: Setup | None = None, families=None, **options) -> dict[str, Frontier]:
+    """Sweep every family's knob over its grid on the nominal arm (one stacked batch)."""
+    setup = Setup() if setup is None else setup
+    names = list(FAMILIES) if families is None else list(families)
+    picks = {n: FAMILIES[n].grid for n in names}
+    runs = _run(setup, picks, **options)
+    return {n: Frontier(n, np.asarray(picks[n], float), runs[n]) for n in names}
+
+
+@dataclass(frozen=True)
+class FairComparison:
+    """Families compared within the effort budget of the certified T-S design.
+
+    Attributes
+    ----------
+    level : float
+        The budget: the corrective effort ∫‖u − τ_d‖² dt of the reference
+        family's designed gains on the nominal arm.
+    frontiers : dict
+        family -> :class:`Frontier`.
+    knob : dict
+        Each family's operating point: its fixed value (printed or designed
+        gains), or its swept point with the least error within the budget.
+    runs : dict
+        The runs of the operating points on the nominal arm, with trajectories.
+    """
+
+    level: float
+    frontiers: dict
+    knob: dict
+    runs: dict
+
+    def error(self, family: str) -> float:
+        """Tracking error of a family at its operating point."""
+        return float(tracking_error(self.runs[family].rmse[0]))
+
+    def ratio(self, family: str) -> float:
+        """Error of ``family`` at its operating point over the reference family's."""
+        return self.error(family) / self.error(REFERENCE_FAMILY)
+
+
+def fair_comparison(setup: Setup | None = None, **options) -> FairComparison:
+    """Frontiers of every family, and their operating points within the T-S design's effort.
+
+    A family whose every swept point costs more than the budget operates at
+    its cheapest point (and is marked so by ``cost > level``).
+    """
+    setup = Setup() if setup is None else setup
+    fronts = frontiers(setup, keep=True, **options)
+    ref = fronts[REFERENCE_FAMILY]
+    i = int(np.argmin(np.abs(ref.knob - FAMILIES[REFERENCE_FAMILY].fixed)))
+    level = float(ref.cost()[i])
+    knob, runs = {}, {}
+    for n, fr in fronts.items():
+        fixed = FAMILIES[n].fixed
+        if fixed is not None:
+            j = int(np.argmin(np.abs(fr.knob - fixed)))
+        else:
+            j = fr.best_within(level)
+            j = int(np.nanargmin(fr.cost())) if j is None else j
+        knob[n] = float(fr.knob[j])
+        runs[n] = fr.point(j)
+    return FairComparison(level, fronts, knob, runs)
+
+
+def with_tip_payload(params: RobotParams, mass: float) -> RobotParams:
+    """The arm carrying a point mass ``mass`` (kg) at the tip of link 2.
+
+    Link 2's mass, centre of mass and inertia about it are replaced by those
+    of the link and the payload together (parallel-axis theorem).
+    """
+    if mass < 0:
+        raise ValueError(f"payload mass must be non-negative, got {mass}")
+    m2 = params.m2 + mass
+    r2 = (params.m2 * params.r2 + mass * params.L2) / m2
+    I2 = params.I2 + params.m2 * (params.r2 - r2) ** 2 + mass * (params.L2 - r2) ** 2
+    return params.replace(m2=m2, r2=r2, I2=I2)
+
+
+@dataclass(frozen=True)
+class ArmSample:
+    """A seeded sample of perturbed arms and the ranges it was drawn from."""
+
+    arms: ArmBatch
+    draws: dict
+    ranges: dict
+    seed: int
+
+
+def sample_arms(n: int = 1000, seed: int = 2026, params: RobotParams = PAPER_PARAMS, *,
+                spread: float = 0.2, payload=(0.0, 2.0), tau_s=(1.0, 3.0),
+                tau_c_ratio=(0.5, 0.9), v_s=(0.02, 0.2), k=(0.5, 1.5)) -> ArmSample:
+    """``n`` arms drawn uniformly and independently (deterministic in ``seed``).
+
+    Masses, lengths and inertias of both links vary by ±``spread`` about
+    ``params``; each centre of mass stays at the same fraction of its link.
+    A payload mass in ``payload`` (kg) sits at the tip. The Stribeck τs
+    (N m), τc = ratio × τs, vs (rad/s) and the viscous k1 = k2 (N m s/rad)
+    are drawn from the given ranges.
+    """
+    if n < 1:
+        raise ValueError("n must be at least 1")
+    rng = np.random.default_rng(seed)
+    u = lambda lo, hi: rng.uniform(lo, hi, n)
+    f = {name: u(1 - spread, 1 + spread) for name in ("m1", "m2", "L1", "L2", "I1", "I2")}
+    draws = {"payload": u(*payload), "tau_s": u(*tau_s), "tau_c_ratio": u(*tau_c_ratio),
+             "v_s": u(*v_s), "k": u(*k), **{f"{k_} factor": v for k_, v in f.items()}}
+    ps, fs = [], []
+    for j in range(n):
+        L1, L2 = params.L1 * f["L1"][j], params.L2 * f["L2"][j]
+        p = params.replace(m1=params.m1 * f["m1"][j], m2=params.m2 * f["m2"][j], L1=L1, L2=L2,
+                           r1=params.r1 / params.L1 * L1, r2=params.r2 / params.L2 * L2,
+                           I1=params.I1 * f["I1"][j], I2=params.I2 * f["I2"][j],
+                           k1=draws["k"][j], k2=draws["k"][j])
+        ps.append(with_tip_payload(p, draws["payload"][j]))
+        ts = draws["tau_s"][j]
+        fs.append(Stribeck(tau_s=ts, tau_c=draws["tau_c_ratio"][j] * ts, v_s=draws["v_s"][j]))
+    ranges = {"masses, lengths, inertias": f"±{spread:.0%}", "payload (kg)": payload,
+              "τs (N m)": tau_s, "τc / τs": tau_c_ratio, "vs (rad/s)": v_s,
+              "k1 = k2 (N m s/rad)": k}
+    return ArmSample(ArmBatch.of(ps, fs), draws, ranges, seed)
+
+
+def monte_carlo(setup: Setup, knob: Mapping[str, float], sample: ArmSample,
+                conditions: Mapping[str, tuple] = CONDITIONS,
+                processes: int = 2) -> dict[str, dict[str, BatchResult]]:
+    """Every family at its operating point on every arm of the sample, per condition.
+
+    Returns ``{condition: {family: BatchResult}}``; the same arms and the
+    same noise in every run. The conditions run in ``processes`` forked
+    worker processes (serially when 1, or where ``fork`` is not available);
+    the results do not depend on it.
+    """
+    import multiprocessing as mp
+
+    # Solve the designs once, before any fork, so that the workers inherit them.
+    for name in knob:
+        FAMILIES[name].build(setup, np.atleast_1d(knob[name]))
+    _JOBS[:] = [(setup, dict(knob), sample.arms, rate, saturate)
+                for rate, saturate in conditions.values()]
+    try:
+        if processes > 1 and "fork" in mp.get_all_start_methods() and len(_JOBS) > 1:
+            with mp.get_context("fork").Pool(min(processes, len(_JOBS))) as pool:
+                results = pool.map(_condition, range(len(_JOBS)))
+        else:
+            results = [_condition(i) for i in range(len(_JOBS))]
+    finally:
+        _JOBS.clear()
+    return dict(zip(conditions, results))
+
+
+#: The jobs of the running :func:`monte_carlo`, inherited by forked workers.
+_JOBS: list = []
+
+
+def _condition(i: int) -> dict[str, BatchResult]:
+    setup, knob, arms, rate, saturate = _JOBS[i]
+    return _run(setup, knob, arms, rate=rate,
+                torque_limit=setup.torque_limit if saturate else None)
+
+
+def fair_summary(fc: FairComparison) -> dict:
+    """JSON-ready digest of a :class:`FairComparison` (``results.json``, the book's tables)."""
+    fams = {}
+    for n, r in fc.runs.items():
+        fr = fc.frontiers[n]
+        on_front = np.zeros(len(fr.knob), bool)
+        on_front[fr.front()] = True
+        fams[n] = {
+            "label": FAMILIES[n].label, "knowledge": FAMILIES[n].knowledge,
+            "knob": FAMILIES[n].knob, "operating_point": fc.knob[n],
+            "rmse_q1": float(r.rmse[0, 0]), "rmse_q2": float(r.rmse[0, 1]),
+            "rmse_dq1": float(r.rmse[0, 2]), "rmse_dq2": float(r.rmse[0, 3]),
+            "tracking_error": fc.error(n), "ratio_to_ts": fc.ratio(n),
+            "effort": float(r.effort[0]), "corrective_effort": float(r.corrective_effort[0]),
+            "peak_torque": float(r.peak_torque[0]), "within_budget":
+                bool(r.corrective_effort[0] <= fc.level * (1 + 1e-9)),
+            "frontier": {"knob": fr.knob.tolist(), "tracking_error": fr.error.tolist(),
+                         "corrective_effort": fr.cost().tolist(),
+                         "effort": fr.cost("effort").tolist(),
+                         "peak_torque": fr.cost("peak_torque").tolist(),
+                         "pareto": on_front.tolist()},
+        }
+    return {"effort_level": fc.level, "reference": REFERENCE_FAMILY, "families": fams}
+
+
+def monte_carlo_summary(mc: Mapping[str, Mapping[str, BatchResult]],
+                        tolerance: float = TOLERANCE) -> dict:
+    """Per condition and family: runs, median and 90th-percentile RMSE, fractions.
+
+    "within_tolerance": both joint-angle RMSEs <= ``tolerance``;
+    "left_region": the state left the certified region (or diverged).
+    """
+    out = {}
+    for cond, runs in mc.items():
+        out[cond] = {}
+        for n, r in runs.items():
+            err = tracking_error(r.rmse)
+            out[cond][n] = {
+                "runs": int(r.size),
+                "median_rmse_q1": float(np.median(r.rmse[:, 0])),
+                "median_rmse_q2": float(np.median(r.rmse[:, 1])),
+                "p90_rmse_q1": float(np.percentile(r.rmse[:, 0], 90)),
+                "p90_rmse_q2": float(np.percentile(r.rmse[:, 1], 90)),
+                "median_tracking_error": float(np.median(err)),
+                "p90_tracking_error": float(np.percentile(err, 90)),
+                "median_peak_torque": float(np.median(r.peak_torque)),
+                "within_tolerance": float(np.mean(r.rmse[:, :2].max(1) <= tolerance)),
+                "left_region": float(np.mean(r.left_region)),
+                "diverged": float(np.mean(r.diverged)),
+            }
+    return out
