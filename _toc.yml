@@ -7,6 +7,7 @@ chapters:
   - file: lmi
   - file: regulator
   - file: simulation
+  - file: comparison
   - file: conclusions
   - file: other_systems
   - file: scorecard

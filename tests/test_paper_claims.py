@@ -38,7 +38,7 @@ EXPECTED = Path(__file__).with_name("expected.json")
 # - certified_alpha is a constant of the design.
 TOLERANCES = {"table1": 1e-8, "table4": [[1e-2] * 4, [1e-8] * 4],
               "tracking_gain_norm": 1e-3, "certified_gain_norm": 1e-3,
-              "certified_alpha": 0.0}
+              "certified_alpha": 0.0, "fair_tracking_error": 2e-2}
 
 
 @pytest.fixture(scope="module")
@@ -58,6 +58,7 @@ def _key_results(computed):
         "certified_alpha": cert.alpha,
         "certified_gain_norm": cert.gain_norm,
         "tracking_gain_norm": track.gain_norm,
+        "fair_tracking_error": [computed["_fair"].error(n) for n in sorted(computed["_fair"].runs)],
         "verdicts": {r.id: r.verdict for r in claims.scorecard(computed)},
     }
 

@@ -55,13 +55,18 @@ def reproduce(out: Path) -> dict:
     import matplotlib.pyplot as plt
 
     from . import paper
+    from .arm import comparison
     from .arm.params import PAPER_PARAMS
     from .arm.plotting import paper_figures
     from .paper import claims
 
     out.mkdir(parents=True, exist_ok=True)
-    progress = _Progress(5)
+    progress = _Progress(7)
     computed = claims.compute(progress)
+    fair = computed.pop("_fair")
+    progress("Monte Carlo")
+    setup = comparison.Setup(PAPER_PARAMS)
+    mc = comparison.monte_carlo(setup, fair.knob, comparison.sample_arms())
     progress("figures")
     runs = computed.pop("_runs")
     figs = paper_figures(runs, PAPER_PARAMS, paper.TABLE4)
@@ -77,6 +82,8 @@ def reproduce(out: Path) -> dict:
         "claims": [vars(r) for r in rows],
         "values": _jsonable({k: v for k, v in computed.items()}),
         "figures": files,
+        "fair_comparison": _jsonable(comparison.fair_summary(fair)),
+        "monte_carlo": _jsonable(comparison.monte_carlo_summary(mc)),
     }
     (out / "results.json").write_text(json.dumps(results, indent=2))
     counts = Counter(r.verdict for r in rows)

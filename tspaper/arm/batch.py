@@ -129,6 +129,8 @@ class BatchResult:
         the given region at some sample.
     diverged : ndarray (B,) bool
         The state became non-finite.
+    saturated : ndarray (B,) bool
+        The controller asked for more than the torque limit at some sample.
     t : ndarray (N,)
     x, u : ndarray (N, B, 4), (N, B, 2) or None
         Trajectories, if ``keep=True``.
@@ -140,6 +142,7 @@ class BatchResult:
     corrective_effort: NDArray
     left_region: NDArray
     diverged: NDArray
+    saturated: NDArray
     t: NDArray
     x: NDArray | None = None
     u: NDArray | None = None
@@ -152,7 +155,7 @@ class BatchResult:
         """The arms selected by ``index`` (a slice or an index array)."""
         per_arm = {n: getattr(self, n)[index] for n in
                    ("rmse", "peak_torque", "effort", "corrective_effort", "left_region",
-                    "diverged")}
+                    "diverged", "saturated")}
         traj = {n: None if getattr(self, n) is None else getattr(self, n)[:, index]
                 for n in ("x", "u")}
         return BatchResult(t=self.t, **per_arm, **traj)
@@ -236,6 +239,7 @@ def simulate_batch(controller, arms: ArmBatch, *, model=PAPER_PARAMS,
     corrective = np.zeros(B)
     left = np.zeros(B, bool)
     diverged = np.zeros(B, bool)
+    saturated = np.zeros(B, bool)
     X = np.empty((n, B, 4)) if keep else None
     U = np.empty((n, B, 2)) if keep else None
     with np.errstate(all="ignore"):
@@ -244,6 +248,7 @@ def simulate_batch(controller, arms: ArmBatch, *, model=PAPER_PARAMS,
             seen = x if draw is None else x + np.tile(draw(), (B // period, 1))
             u = np.broadcast_to(np.asarray(controller(k, seen, ref, dt), float), (B, 2))
             if lim is not None:
+                saturated |= np.any(np.abs(u) > lim, 1)
                 u = np.clip(u, -lim, lim)
             err = x - xd[k]
             sse += err * err
@@ -281,4 +286,5 @@ def simulate_batch(controller, arms: ArmBatch, *, model=PAPER_PARAMS,
     rmse[diverged] = np.inf
     for a in (peak, effort, corrective):
         a[diverged] = np.inf
-    return BatchResult(rmse, peak, effort, corrective, left | diverged, diverged, t, X, U)
+    return BatchResult(rmse, peak, effort, corrective, left | diverged, diverged, saturated, t,
+                       X, U)

@@ -34,7 +34,7 @@ __all__ = ["Setup", "Family", "FAMILIES", "Stack", "Frontier", "frontiers", "par
            "FairComparison", "fair_comparison", "with_tip_payload",
            "ArmSample", "sample_arms", "monte_carlo", "CONDITIONS", "TOLERANCE",
            "REFERENCE_FAMILY", "tracking_error", "SENSOR_NOISE", "PLANT_STEP", "fair_summary",
-           "monte_carlo_summary"]
+           "monte_carlo_summary", "operating_points", "ref_times"]
 
 #: The family whose designed operating point sets the effort level.
 REFERENCE_FAMILY = "ts"
@@ -47,8 +47,10 @@ CONDITIONS = {
     "500 Hz, saturated": (500.0, True),
     "250 Hz, saturated": (250.0, True),
 }
-#: Plant step (s) in every condition: the RK4 step does not change with the rate.
-PLANT_STEP = 1e-3
+#: Plant step (s) in every condition: the RK4 step does not change with the rate. With
+#: sensor noise the torque jumps at every sample and joints stick and slip more often;
+#: 1 ms then moves the RMSE by up to 4 %, 0.5 ms by less than 1 % (comparison chapter).
+PLANT_STEP = 5e-4
 #: Measurement noise of the comparison: the quantisation noise of a 16-bit encoder
 #: (2π/2¹⁶/√12 rad) on the angles, and 0.01 rad/s on a filtered velocity estimate.
 SENSOR_NOISE = SensorNoise(sigma=(2.8e-5, 2.8e-5, 1e-2, 1e-2), seed=11)
@@ -73,6 +75,8 @@ class Setup:
         Measurement noise, the same sequence for every controller.
     friction : Stribeck
         Friction of the nominal arm (the Monte Carlo draws its own).
+    plant_step : float
+        RK4 step of the plant (s), the same at every controller rate.
     new : RegulatorDesign
         The certified regulator at the path start (:func:`designs.path_design`).
     old : PDCDesign
@@ -83,6 +87,7 @@ class Setup:
     path: LPath = DEFAULT_PATH
     noise: SensorNoise | None = SENSOR_NOISE
     friction: Stribeck = DEFAULT_FRICTION
+    plant_step: float = PLANT_STEP
 
     @cached_property
     def new(self):
@@ -110,6 +115,18 @@ class Setup:
     @property
     def torque_limit(self) -> NDArray:
         return self.new.torque_limit
+
+    def substeps(self, rate: float = 1000.0) -> int:
+        """RK4 plant steps per controller sample at ``rate``."""
+        return max(1, int(round(1.0 / (rate * self.plant_step))))
+
+    def single_run(self, controller, rate: float = 1000.0, **options):
+        """One run of the single-run loop (:func:`tspaper.arm.simulate.simulate`) on the
+        nominal arm, with this setup's path, friction, noise and plant step."""
+        from .simulate import simulate
+
+        return simulate(controller, params=self.params, path=self.path, friction=self.friction,
+                        rate=rate, substeps=self.substeps(rate), noise=self.noise, **options)
 
 
 def _pid_family(compensation):
@@ -312,9 +329,8 @@ def _run(setup: Setup, picks: Mapping[str, ArrayLike], arms: ArmBatch | None = N
         plants, period = ArmBatch.of(setup.params, setup.friction, size=stack.size), 1
     else:
         plants, period = _tile(arms, len(parts)), arms.size
-    substeps = max(1, int(round(1.0 / (rate * PLANT_STEP))))
     res = simulate_batch(stack, plants, model=setup.params, path=setup.path, rate=rate,
-                         substeps=substeps, torque_limit=torque_limit,
+                         substeps=setup.substeps(rate), torque_limit=torque_limit,
                          region=setup.certified_region, noise=setup.noise,
                          noise_period=period, keep=keep)
     return dict(zip(names, stack.split(res)))
@@ -358,6 +374,15 @@ class FairComparison:
     frontiers: dict
     knob: dict
     runs: dict
+    reference: object = None
+
+    def tip_deviation(self, family: str, params: RobotParams = PAPER_PARAMS) -> float:
+        """Largest distance (m) between the tip and the reference tip at the operating point."""
+        from .kinematics import tip_position
+
+        x = self.runs[family].x[:, 0]
+        return float(np.linalg.norm(tip_position(x[:, :2], params)
+                                    - tip_position(self.reference.q, params), axis=1).max())
 
     def error(self, family: str) -> float:
         """Tracking error of a family at its operating point."""
@@ -389,7 +414,18 @@ def fair_comparison(setup: Setup | None = None, **options) -> FairComparison:
             j = int(np.nanargmin(fr.cost())) if j is None else j
         knob[n] = float(fr.knob[j])
         runs[n] = fr.point(j)
-    return FairComparison(level, fronts, knob, runs)
+    ref = setup.path.reference(ref_times(setup), setup.params)
+    return FairComparison(level, fronts, knob, runs, ref)
+
+
+def ref_times(setup: Setup, rate: float = 1000.0) -> NDArray:
+    """Sampling instants of a run at ``rate`` along the setup's path."""
+    return np.arange(int(round(setup.path.duration * rate)) + 1) / rate
+
+
+def operating_points(setup: Setup, knob: Mapping[str, float], **options) -> dict:
+    """Each family at one knob value on the nominal arm (one stacked batch)."""
+    return _run(setup, knob, **options)
 
 
 def with_tip_payload(params: RobotParams, mass: float) -> RobotParams:
@@ -518,7 +554,8 @@ def monte_carlo_summary(mc: Mapping[str, Mapping[str, BatchResult]],
     """Per condition and family: runs, median and 90th-percentile RMSE, fractions.
 
     "within_tolerance": both joint-angle RMSEs <= ``tolerance``;
-    "left_region": the state left the certified region (or diverged).
+    "left_region": the state left the certified region (or diverged);
+    "saturated": the torque limit was reached at some sample.
     """
     out = {}
     for cond, runs in mc.items():
@@ -537,5 +574,6 @@ def monte_carlo_summary(mc: Mapping[str, Mapping[str, BatchResult]],
                 "within_tolerance": float(np.mean(r.rmse[:, :2].max(1) <= tolerance)),
                 "left_region": float(np.mean(r.left_region)),
                 "diverged": float(np.mean(r.diverged)),
+                "saturated": float(np.mean(r.saturated)),
             }
     return out

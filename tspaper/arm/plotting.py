@@ -11,7 +11,8 @@ import numpy as np
 from .kinematics import elbow_position, tip_position
 
 __all__ = ["draw_arm", "ellipse_projection", "animate_arms", "figure_path", "figure_rmse",
-           "figure_joints", "paper_figures", "JOINT_FIGURES"]
+           "figure_joints", "paper_figures", "JOINT_FIGURES", "figure_frontiers",
+           "figure_monte_carlo"]
 
 
 def draw_arm(ax, q, params, *, color="C0", label=None, frame=True):
@@ -169,3 +170,68 @@ def paper_figures(runs: dict, params, published: dict) -> dict:
     for name, args in JOINT_FIGURES:
         figs[name] = figure_joints(runs, *args)
     return figs
+
+
+def figure_frontiers(fc, families=None):
+    """Tracking error against corrective effort and against peak torque, per family.
+
+    Every swept point is drawn faintly; the Pareto front is the line; each
+    family's operating point is a large marker; the dashed line is the
+    effort budget. ``fc`` is a :class:`tspaper.arm.comparison.FairComparison`.
+    """
+    import matplotlib.pyplot as plt
+
+    names = list(fc.frontiers) if families is None else list(families)
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2), sharey=True)
+    for ax, kind, xlabel in ((axes[0], "corrective_effort", r"$\int\|u-\tau_d\|^2 dt$ (N² m² s)"),
+                             (axes[1], "peak_torque", r"peak $|u_i|$ (N m)")):
+        for c, n in enumerate(names):
+            fr = fc.frontiers[n]
+            color = f"C{c}"
+            x, y = fr.cost(kind), fr.error
+            ax.plot(x, y, "o", color=color, alpha=0.3, ms=4)
+            i = fr.front(kind)
+            ax.plot(x[i], y[i], "-", color=color, label=n)
+            j = int(np.argmin(np.abs(fr.knob - fc.knob[n])))
+            ax.plot(x[j], y[j], "*", color=color, ms=13, mec="k")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(xlabel)
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].axvline(fc.level, color="k", ls="--", lw=1)
+    axes[0].set_ylabel(r"tracking error $\sqrt{\mathrm{RMSE}_{q_1}^2+\mathrm{RMSE}_{q_2}^2}$ (rad)")
+    axes[1].legend(fontsize=8, loc="upper right")
+    fig.tight_layout()
+    return fig
+
+
+def figure_monte_carlo(mc):
+    """Violin plots per family (rows of conditions): tracking error and peak torque.
+
+    ``mc`` is ``{condition: {family: BatchResult}}`` from
+    :func:`tspaper.arm.comparison.monte_carlo`; diverged arms are left out
+    of the violins (their share is in the table).
+    """
+    import matplotlib.pyplot as plt
+
+    from .comparison import tracking_error
+
+    conds = list(mc)
+    names = list(mc[conds[0]])
+    fig, axes = plt.subplots(len(conds), 2, figsize=(10, 2.4 * len(conds)), sharex=True,
+                             squeeze=False)
+    for row, cond in enumerate(conds):
+        for col, (label, get) in enumerate((
+                ("tracking error (rad)", lambda r: tracking_error(r.rmse)),
+                ("peak |u_i| (N m)", lambda r: r.peak_torque))):
+            ax = axes[row, col]
+            data = [np.log10(v[np.isfinite(v)]) if np.isfinite(v).any() else [np.nan]
+                    for v in (get(mc[cond][n]) for n in names)]
+            ax.violinplot(data, showmedians=True)
+            ax.set_ylabel(f"log10 {label}", fontsize=8)
+            ax.set_title(cond, fontsize=9, loc="left")
+            ax.grid(True, axis="y", alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xticks(range(1, len(names) + 1), names, rotation=30, fontsize=8)
+    fig.tight_layout()
+    return fig

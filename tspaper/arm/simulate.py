@@ -273,7 +273,7 @@ def simulate(controller, *, params=PAPER_PARAMS, path: LPath = DEFAULT_PATH,
     draw = None if noise is None else noise.stream(1)
     for k in range(n):
         X[k] = x
-        u = controller(k, X[k] if draw is None else X[k] + draw()[0], ref, dt)
+        u = np.reshape(controller(k, X[k] if draw is None else X[k] + draw()[0], ref, dt), 2)
         if lim is not None:
             u = np.clip(u, -lim, lim)
         U[k] = u

@@ -17,7 +17,8 @@ import numpy as np
 
 from . import printed as paper
 
-__all__ = ["load_registry", "compute", "scorecard", "Verdict", "VERDICTS"]
+__all__ = ["load_registry", "compute", "scorecard", "Verdict", "VERDICTS", "fair_items",
+           "FAIR_BASELINE"]
 
 VERDICTS = ("reproduced", "reproduced within tolerance", "differs", "not reproducible",
             "paper inconsistent")
@@ -46,7 +47,7 @@ def compute(progress: Callable[[str], None] | None = None) -> dict[str, object]:
     Numbers are plain floats and lists, so that the result is JSON-ready.
     ``progress`` is called with a label before each stage.
     """
-    from ..arm import dynamics, kinematics, models, premises, symbolic
+    from ..arm import comparison, dynamics, models, premises, symbolic
     from ..arm.designs import tracking_design
     from ..arm.params import PAPER_PARAMS as P
     from ..ts import lmi
@@ -96,24 +97,57 @@ def compute(progress: Callable[[str], None] | None = None) -> dict[str, object]:
     design = tracking_design(P)
     runs = audit.paper_comparison(P, design)
     out["table4"] = [[runs[c].rmse[q] for q in ("q1", "q2", "dq1", "dq2")] for c in ("ts", "pid")]
-    ts, pid = runs["ts"].rmse, runs["pid"].rmse
-    out["ts_beats_pid"] = bool(ts["q1"] < pid["q1"] and ts["q2"] < pid["q2"])
-    dev = {k: np.linalg.norm(kinematics.tip_position(r.x[:, :2], P)
-                             - kinematics.tip_position(r.x_d[:, :2], P), axis=1).max()
-           for k, r in runs.items()}
-    out["path_coincides"] = bool(dev["ts"] < 0.1 * dev["pid"])
-    ratios = [pid[q] / ts[q] for q in ("dq1", "dq2")]
-    out["velocity_similar"] = bool(all(0.5 <= r <= 2.0 for r in ratios))
     out["text_pid_q1"] = None        # the paper's two versions are compared
     out["fig4_labels"] = None
-    out["_details"] = {"tip_deviation_m": dev, "velocity_rmse_ratio_pid_ts": ratios,
+
+    step("fair comparison")
+    fair = comparison.fair_comparison(comparison.Setup(P))
+    judged = fair_items(fair, P)
+    for k, v in judged.items():
+        out[k] = v["fair"]
+    out["_details"] = {"fair_items": judged,
                        "printed_gains_worst_eig": worst, "full_model_error": float(err),
                        "rmse": {k: r.rmse for k, r in runs.items()}}
     out["_runs"] = runs
+    out["_fair"] = fair
     for e in load_registry():
         if e["kind"] == "figure":
             out[e["id"]] = f"reproduced twin in {e['chapter']}"
     return out
+
+
+#: The baseline the section-5 claims are judged against (see the comparison chapter).
+FAIR_BASELINE = "pid+FF"
+
+
+def fair_items(fair, params) -> dict[str, dict]:
+    """The three section-5 claims, judged at the operating points of a fair comparison.
+
+    Each item holds ``fair`` (the claim holds for the certified T-S law
+    against the PID with the same feedforward, :data:`FAIR_BASELINE`),
+    ``plain`` (the same against the article's plain PID, a side note) and
+    ``detail``. ``fair`` is a :class:`tspaper.arm.comparison.FairComparison`.
+    """
+    ts = fair.runs["ts"].rmse[0]
+    out = {}
+    for key, base in (("fair", FAIR_BASELINE), ("plain", "pid")):
+        b = fair.runs[base].rmse[0]
+        dev_ts, dev_b = fair.tip_deviation("ts", params), fair.tip_deviation(base, params)
+        ratios = [float(b[k] / ts[k]) for k in (2, 3)]
+        out[key] = {
+            "ts_beats_pid": (bool(ts[0] < b[0] and ts[1] < b[1]),
+                             f"RMSE q1, q2: T-S {ts[0]:.3g}, {ts[1]:.3g}; {base} "
+                             f"{b[0]:.3g}, {b[1]:.3g} rad"),
+            "path_coincides": (bool(dev_ts < 0.1 * dev_b),
+                               f"largest tip deviation: T-S {dev_ts:.3g} m, {base} "
+                               f"{dev_b:.3g} m"),
+            "velocity_similar": (bool(all(0.5 <= r <= 2.0 for r in ratios)),
+                                 f"velocity RMSE {base}/T-S: "
+                                 + ", ".join(f"{r:.3g}" for r in ratios)),
+        }
+    return {k: {"fair": out["fair"][k][0], "plain": out["plain"][k][0],
+                "detail": out["fair"][k][1] + " (plain PID: " + out["plain"][k][1] + ")"}
+            for k in out["fair"]}
 
 
 def _certificate_survives_friction(params) -> bool:

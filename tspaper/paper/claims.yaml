@@ -122,27 +122,27 @@
 - id: ts_beats_pid
   item: T-S tracks better than PID (angles)
   where: abstract, sections 5 and 6
-  chapter: simulation
-  cell: cell-verdict4
+  chapter: comparison
+  cell: cell-fair-verdict
   kind: claim
   published: joint-angle RMSE much smaller with T-S
-  why: holds against the plain PID; computed torque does as well
+  why: certified T-S against the PID with the same feedforward, at equal effort and with sensor noise; against the plain PID it holds (side note in the comparison chapter)
 - id: path_coincides
   item: T-S path nearly coincides with the reference, PID deviates
   where: section 5, Fig. 2
-  chapter: simulation
-  cell: cell-figures
+  chapter: comparison
+  cell: cell-rejudged
   kind: claim
   published: T-S tip error far below PID's
-  why: largest tip deviation of T-S below a tenth of PID's
+  why: largest tip deviation of T-S below a tenth of that of the PID with the same feedforward, at equal effort
 - id: velocity_similar
   item: Velocity RMSE similar for both controllers
   where: section 5, Figs. 9-12
-  chapter: simulation
-  cell: cell-figures
+  chapter: comparison
+  cell: cell-rejudged
   kind: claim
   published: velocity RMSEs of T-S and PID within a factor of two
-  why: ratio of velocity RMSEs
+  why: ratio of velocity RMSEs, PID with the same feedforward over T-S, at equal effort
 - id: stability_disturbed
   item: Stability guaranteed with the friction disturbance
   where: abstract and section 6
