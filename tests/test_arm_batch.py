@@ -37,6 +37,7 @@ def test_batch_equals_the_single_run_for_every_arm(name, options):
     np.testing.assert_allclose(many.effort, one.effort, rtol=1e-12)
     np.testing.assert_allclose(many.corrective_effort, one.corrective_effort, rtol=1e-10)
     np.testing.assert_allclose(many.peak_torque, one.peak_torque, rtol=1e-12)
+    np.testing.assert_allclose(many.stuck, one.stuck.all(1).mean(), rtol=1e-12)
 
 
 def test_batched_friction_equals_the_scalar_friction():

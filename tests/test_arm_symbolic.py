@@ -14,6 +14,10 @@ def test_derivation_equals_paper_eq2():
     assert s.prove_eq2()
 
 
+def test_sympy_mechanics_derivation_equals_the_hand_written_one():
+    assert s.prove_mechanics_agrees()
+
+
 def test_derived_mass_matrix_is_the_printed_one():
     S = s.SYMBOLS
     a1, a2, a3, _, _ = s.lumped_coefficients(S)

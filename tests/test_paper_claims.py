@@ -81,7 +81,7 @@ def test_scorecard_refuses_a_claim_without_value(computed):
         claims.scorecard(partial)
 
 
-def test_every_verdict_is_one_of_the_five(computed):
+def test_every_verdict_is_one_of_the_known_verdicts(computed):
     assert {r.verdict for r in claims.scorecard(computed)} <= set(claims.VERDICTS)
 
 

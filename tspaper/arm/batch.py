@@ -131,6 +131,8 @@ class BatchResult:
         The state became non-finite.
     saturated : ndarray (B,) bool
         The controller asked for more than the torque limit at some sample.
+    stuck : ndarray (B,)
+        Fraction of the samples at which both joints were stuck by dry friction.
     t : ndarray (N,)
     x, u : ndarray (N, B, 4), (N, B, 2) or None
         Trajectories, if ``keep=True``.
@@ -143,6 +145,7 @@ class BatchResult:
     left_region: NDArray
     diverged: NDArray
     saturated: NDArray
+    stuck: NDArray
     t: NDArray
     x: NDArray | None = None
     u: NDArray | None = None
@@ -155,7 +158,7 @@ class BatchResult:
         """The arms selected by ``index`` (a slice or an index array)."""
         per_arm = {n: getattr(self, n)[index] for n in
                    ("rmse", "peak_torque", "effort", "corrective_effort", "left_region",
-                    "diverged", "saturated")}
+                    "diverged", "saturated", "stuck")}
         traj = {n: None if getattr(self, n) is None else getattr(self, n)[:, index]
                 for n in ("x", "u")}
         return BatchResult(t=self.t, **per_arm, **traj)
@@ -240,6 +243,7 @@ def simulate_batch(controller, arms: ArmBatch, *, model=PAPER_PARAMS,
     left = np.zeros(B, bool)
     diverged = np.zeros(B, bool)
     saturated = np.zeros(B, bool)
+    stuck = np.zeros(B)
     X = np.empty((n, B, 4)) if keep else None
     U = np.empty((n, B, 2)) if keep else None
     with np.errstate(all="ignore"):
@@ -265,7 +269,7 @@ def simulate_batch(controller, arms: ArmBatch, *, model=PAPER_PARAMS,
             du = u - tau_d[k]
             corrective += (du * du).sum(1) * dt
             tau1, tau2 = u[:, 0], u[:, 1]
-            for _ in range(substeps):
+            for j in range(substeps):
                 q1, q2, w1, w2 = state
                 f1 = f2 = 0.0
                 conf = dynamics.configuration_terms(q1, q2, coeffs, np_)
@@ -275,6 +279,8 @@ def simulate_batch(controller, arms: ArmBatch, *, model=PAPER_PARAMS,
                     f1, f2, st1, st2 = stribeck_batch(w1, w2, tau1 - g1, tau2 - g2, m22 * inv,
                                                       -m12 * inv, m11 * inv, arms)
                     w1, w2 = np.where(st1, 0.0, w1), np.where(st2, 0.0, w2)
+                    if j == 0:
+                        stuck += st1 & st2
                 state = list(rk4_step((q1, q2, w1, w2), tau1 - f1, tau2 - f2, h, coeffs,
                                       k1, k2, np_, conf))
             bad = ~np.isfinite(state[0] + state[1] + state[2] + state[3])
@@ -286,5 +292,5 @@ def simulate_batch(controller, arms: ArmBatch, *, model=PAPER_PARAMS,
     rmse[diverged] = np.inf
     for a in (peak, effort, corrective):
         a[diverged] = np.inf
-    return BatchResult(rmse, peak, effort, corrective, left | diverged, diverged, saturated, t,
-                       X, U)
+    return BatchResult(rmse, peak, effort, corrective, left | diverged, diverged, saturated,
+                       stuck / n, t, X, U)

@@ -33,6 +33,8 @@ __all__ = [
     "witness_value",
     "prove_eq2",
     "prove_state_space",
+    "derive_with_mechanics",
+    "prove_mechanics_agrees",
 ]
 
 _names = "m1 m2 L1 L2 r1 r2 I1 I2 k1 k2 g"
@@ -140,6 +142,61 @@ def derive() -> SymbolicModel:
         kinetic=to_symbols(kinetic), potential=to_symbols(potential),
         com=(com1.subs(plain), com2.subs(plain)),
     )
+
+
+@lru_cache(maxsize=None)
+def derive_with_mechanics() -> tuple[sp.Matrix, sp.Matrix]:
+    """M(q) and the forcing τ − h − K q̇ − G from ``sympy.physics.mechanics``.
+
+    A second derivation that shares nothing with :func:`derive`: two rigid
+    bodies in rotating frames, gravity and joint torques as loads, and
+    :class:`~sympy.physics.mechanics.LagrangesMethod` forms the equations.
+    Here y points up, so gravity is −g along y.
+
+    Returns
+    -------
+    M : sympy.Matrix (2×2)
+    forcing : sympy.Matrix (2×1)
+        Both in the plain symbols of :data:`SYMBOLS`.
+    """
+    from sympy.physics import mechanics as me
+
+    S = SYMBOLS
+    q1, q2 = me.dynamicsymbols("q1 q2")
+    dq1, dq2 = me.dynamicsymbols("q1 q2", 1)
+    N = me.ReferenceFrame("N")
+    A = N.orientnew("A", "Axis", (q1, N.z))
+    B = A.orientnew("B", "Axis", (q2, A.z))
+    A.set_ang_vel(N, dq1 * N.z)
+    B.set_ang_vel(A, dq2 * A.z)
+    O = me.Point("O")
+    O.set_vel(N, 0)
+    C1 = O.locatenew("C1", -S.r1 * A.y)          # links hang along -y at q = 0
+    E = O.locatenew("E", -S.L1 * A.y)
+    C2 = E.locatenew("C2", -S.r2 * B.y)
+    for P in (C1, E, C2):
+        P.v2pt_theory(O if P is not C2 else E, N, A if P is not C2 else B)
+    link1 = me.RigidBody("link1", C1, A, S.m1, (me.inertia(A, 0, 0, S.I1), C1))
+    link2 = me.RigidBody("link2", C2, B, S.m2, (me.inertia(B, 0, 0, S.I2), C2))
+    for body in (link1, link2):
+        body.potential_energy = body.mass * S.g * body.masscenter.pos_from(O).dot(N.y)
+    L = me.Lagrangian(N, link1, link2)
+    t1, t2 = S.tau1 - S.k1 * dq1, S.tau2 - S.k2 * dq2      # joint torques net of viscous
+    loads = [(A, (t1 - t2) * N.z), (B, t2 * N.z)]
+    lm = me.LagrangesMethod(L, [q1, q2], forcelist=loads, frame=N)
+    lm.form_lagranges_equations()
+    plain = {dq1: S.dq1, dq2: S.dq2, q1: S.q1, q2: S.q2}
+    fix = lambda m: sp.simplify(m.subs(plain))
+    return fix(lm.mass_matrix), fix(lm.forcing)
+
+
+def prove_mechanics_agrees() -> bool:
+    """The ``sympy.physics.mechanics`` equations equal :func:`derive` and eq. (2)."""
+    S = SYMBOLS
+    model = derive()
+    M, forcing = derive_with_mechanics()
+    rhs = sp.Matrix([S.tau1, S.tau2]) - model.h - model.viscous - model.G
+    return all(is_zero(e) for e in list(M - model.M) + list(forcing - rhs))
 
 
 def paper_eq2() -> sp.Matrix:

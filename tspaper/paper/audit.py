@@ -13,7 +13,7 @@ from dataclasses import replace
 from typing import Callable, Sequence
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from ..arm import simulate
 from ..arm.controllers import PID, ComputedTorque, PDCTracking, unchecked_memberships
@@ -56,6 +56,23 @@ def paper_reduced_model(params=PAPER_PARAMS, region: Region = PAPER_REGION,
     if uncertainty != "paper":
         raise ValueError(f"uncertainty must be 'paper' or 'rigorous', got {uncertainty!r}")
     return replace(model, uncertainty=paper_uncertainty(model.radii))
+
+
+def symmetric_input_vertices(model: ReducedModel) -> list[tuple[NDArray, NDArray]]:
+    """The 8-rule vertices with B21 = −z5 in place of −(a3 z11 + a2 z10).
+
+    On every state the two entries are equal (both are −m12/det M), so the
+    choice is as exact as the printed one; at the vertices, where z5, z10
+    and z11 vary independently, it gives other input matrices. ``model`` is
+    an 8-rule model on (z5, z10, z11), from :func:`paper_reduced_model`.
+    """
+    z5 = model.vertex_premises[:, list(model.names).index("z5")]
+    out = []
+    for (A, B), v in zip(model.vertices(), z5):
+        B = np.array(B, float)
+        B[3, 0] = -v                   # the q̈2 row, τ1 column: B21 = −z5
+        out.append((np.asarray(A, float), B))
+    return out
 
 
 def membership_pairing(model, table: Sequence[Sequence[int]],

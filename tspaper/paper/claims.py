@@ -21,7 +21,7 @@ __all__ = ["load_registry", "compute", "scorecard", "Verdict", "VERDICTS", "fair
            "FAIR_BASELINE"]
 
 VERDICTS = ("reproduced", "reproduced within tolerance", "differs", "not reproducible",
-            "paper inconsistent")
+            "paper inconsistent", "by construction")
 
 
 def load_registry() -> list[dict]:
@@ -32,21 +32,47 @@ def load_registry() -> list[dict]:
     return yaml.safe_load(text)
 
 
+def _lookup(ref: str):
+    """A printed value by name: ``"TABLE4.pid.q1"`` is ``printed.TABLE4["pid"]["q1"]``."""
+    name, *keys = ref.split(".")
+    value = getattr(paper, name)
+    for k in keys:
+        value = value[k]
+    return value
+
+
 def _published(entry: dict):
+    """The published value of an entry: from :mod:`tspaper.paper.printed`, or the
+    registry's description of a statement."""
     if "published_from" in entry:
-        table = getattr(paper, entry["published_from"])
-        if isinstance(table, dict):
+        table = _lookup(entry["published_from"])
+        if entry["published_from"] == "TABLE4":
             return [[table[c][q] for q in ("q1", "q2", "dq1", "dq2")] for c in ("ts", "pid")]
+        if isinstance(table, dict):
+            return list(table.values())
         return np.asarray(table).tolist()
     return entry.get("published")
+
+
+def _also(entry: dict):
+    """The second printed version of a "consistent" entry."""
+    return [_lookup(r) for r in entry["also_from"]]
 
 
 def compute(progress: Callable[[str], None] | None = None) -> dict[str, object]:
     """Our value of every claim in the registry, keyed by claim id.
 
     Numbers are plain floats and lists, so that the result is JSON-ready.
-    ``progress`` is called with a label before each stage.
+    ``progress`` is called with a label before each stage. Clarabel's
+    "Solution may be inaccurate" warnings are silenced inside this call
+    only: every design is re-checked in numpy anyway.
     """
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="Solution may be inaccurate")
+        return _compute(progress)
+
+
+def _compute(progress):
     from ..arm import comparison, dynamics, models, premises, symbolic
     from ..arm.designs import tracking_design
     from ..arm.params import PAPER_PARAMS as P
@@ -56,7 +82,6 @@ def compute(progress: Callable[[str], None] | None = None) -> dict[str, object]:
 
     step = progress or (lambda _label: None)
     out: dict[str, object] = {}
-    warnings.filterwarnings("ignore", message="Solution may be inaccurate")
 
     step("symbolic proofs")
     out["eq2"] = bool(symbolic.prove_eq2())
@@ -211,13 +236,15 @@ def _verdict_of(entry: dict, ours, done: dict[str, str]) -> tuple[str, str]:
         v = "reproduced within tolerance" if ok.all() else "differs"
         return v, f"{int(ok.sum())} of {ok.size} within {entry['tol']:.0%} for any power of ten"
     if kind == "consistent":
-        a, b = np.asarray(pub, float), np.asarray(entry["also"], float)
+        a, b = np.asarray(pub, float).ravel(), np.asarray(_also(entry), float)
         rel = float(np.max(np.abs(a - b) / np.abs(b)))
         return ("reproduced" if rel <= entry["tol"] else "paper inconsistent",
                 f"the two printed versions differ by {rel:.3g} (relative)")
     if kind == "solvable":
         return ("reproduced" if ours else "not reproducible",
                 "feasible" if ours else "LMIs infeasible on the paper's model at alpha = 0")
+    if kind == "by construction":
+        return ("by construction", "holds" if ours else "FAILS: our code breaks its own rule")
     if kind == "claim":
         return ("reproduced", "") if ours else (entry.get("if_false", "differs"), "")
     if kind == "figure":
@@ -244,7 +271,7 @@ def scorecard(computed: dict | None = None) -> list[Verdict]:
         done[e["id"]] = verdict
         pub = _published(e)
         if e["kind"] == "consistent":
-            pub = f"{_fmt(pub)} vs {_fmt(e['also'])}"
+            pub = f"{_fmt(pub)} vs {_fmt(_also(e))}"
         rows.append(Verdict(e["id"], e["item"], e["where"], _fmt(pub), _fmt(ours), verdict,
                             f"{e.get('why', '')}; {detail}".strip("; "), e["chapter"], e["cell"]))
     return rows

@@ -3,12 +3,17 @@
 # verdicts by tspaper.paper.claims.scorecard(). Kinds:
 #   value       published numbers vs ours, relative tolerance `tol`
 #   mantissa    published mantissas (exponent unreadable) vs ours, `tol`
-#   consistent  two published versions of one number (`published`, `also`)
+#   consistent  two published versions of one number (`published_from`,
+#               `also_from`)
 #   claim       a statement; ours is a boolean test of it (`if_false`: the
 #               verdict when it fails, "differs" by default)
+#   by construction  a statement our code is built to satisfy; its check
+#               tests our code, not the article
 #   solvable    the paper reports a solution; ours: does one exist?
 #   figure      a reproduced twin; verdict of the item it `depends_on`
-# `published_from` names a table in tspaper.paper.printed (the one copy of it).
+# `published_from` and `also_from` name values in tspaper.paper.printed (the
+# one copy of every published number; "TABLE4.pid.q1" indexes into a table).
+# `published` is used only for statements, which have no number.
 - id: table1
   item: Table 1, premise bounds
   where: section 4, Table 1
@@ -23,9 +28,9 @@
   where: section 4, Table 2
   chapter: tsmodel
   cell: cell-vertices
-  kind: claim
+  kind: by construction
   published: vertices ordered (z5, z10, z11) min before max
-  why: our vertex order is built to match
+  why: our vertex order is built to match, so the check confirms our code, not the article
 - id: table3
   item: Table 3, memberships pair with Table 2
   where: section 4, Table 3
@@ -73,7 +78,7 @@
   chapter: lmi
   cell: cell-sweep8
   kind: solvable
-  why: no solution at alpha = 0 with either uncertainty form (the chapter tries four relaxations); the failing vertices are those with indefinite input blocks, a hypothesis rather than a proof of the cause
+  why: no solution at alpha = 0 with either uncertainty form (four relaxations, Clarabel and SCS); not caused by the indefinite vertex input blocks alone, since the equally exact form B21 = -z5 has more of them and its nominal problem is feasible
 - id: P_posdef
   item: P positive definite
   where: section 5, P
@@ -105,8 +110,8 @@
   chapter: simulation
   cell: cell-table4
   kind: consistent
-  published: 0.011
-  also: 0.0011
+  published_from: TEXT_PID_Q1
+  also_from: [TABLE4.pid.q1]
   tol: 0.01
   why: the text and Table 4 differ by a factor of ten
 - id: fig4_labels
@@ -115,8 +120,8 @@
   chapter: simulation
   cell: cell-table4
   kind: consistent
-  published: [0.024, 0.033, 0.073]
-  also: [0.0024, 0.0033, 0.0073]
+  published_from: FIG4_LABELS
+  also_from: [TABLE4.ts.dq1, TABLE4.pid.dq1, TABLE4.pid.dq2]
   tol: 0.01
   why: the bar labels and Table 4 differ by a factor of ten
 - id: ts_beats_pid

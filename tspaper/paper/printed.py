@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["TABLE1_MANTISSAS", "TABLE4", "P_PRINTED", "F_PRINTED", "PID_GAINS",
-           "TABLE3", "exponent_readings"]
+__all__ = ["TABLE1_MANTISSAS", "TABLE1_EXPONENT_OCR", "TABLE4", "P_PRINTED", "F_PRINTED", "PID_GAINS",
+           "TABLE3", "TEXT_PID_Q1", "FIG4_LABELS", "exponent_readings"]
 
 #: Table 1, z max and z min. The powers of ten are unreadable in the OCR.
 TABLE1_MANTISSAS = np.array([
@@ -17,6 +17,13 @@ TABLE1_MANTISSAS = np.array([
     [1.551, -1.529], [2.830, -2.896], [1.516, -1.499], [3.581, -3.581],
     [2.122, -2.122], [1.256, -1.244], [2.214, -2.174],
 ])
+
+#: Table 1: the exponent fragments as the OCR prints them, (max, min) per premise.
+TABLE1_EXPONENT_OCR = (
+    ("10%", "107"), ("10°", "10°"), ("10%", "10°"), ("107", "10%"), ("10%", "107"),
+    ("10°", "10°"), ("10*", "10*"), ("10°", "10°"), ("10°", "10°"), ("107", "10?"),
+    ("107", "10?"),
+)
 
 #: Table 3: which weight of (z5, z10, z11) each membership h1…h8 multiplies,
 #: as the printed index: h1 = w50 w101 w111 -> (0, 1, 1).
@@ -28,6 +35,13 @@ TABLE4 = {
     "ts": {"q1": 2.1187e-4, "q2": 5.1764e-4, "dq1": 0.0024, "dq2": 0.0059},
     "pid": {"q1": 0.0011, "q2": 0.0016, "dq1": 0.0033, "dq2": 0.0073},
 }
+
+#: Section 5, text: the PID's q1 RMSE as the prose gives it (rad).
+TEXT_PID_Q1 = 0.011
+
+#: Fig. 4: the bar labels of the velocity RMSEs (rad/s), keyed by the Table 4
+#: entry each bar shows.
+FIG4_LABELS = {"ts.dq1": 0.024, "pid.dq1": 0.033, "pid.dq2": 0.073}
 
 #: Section 5: the Lyapunov matrix P printed with the gains.
 P_PRINTED = np.array([
