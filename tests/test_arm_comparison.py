@@ -10,6 +10,8 @@ from tspaper.arm import PAPER_PARAMS as P
 from tspaper.arm import batch, comparison as cmp, controllers, dynamics, simulate
 from tspaper.arm.trajectory import LPath
 
+pytestmark = pytest.mark.filterwarnings("ignore:Solution may be inaccurate:UserWarning")
+
 SHORT = LPath(t_rest=0.1, t_segment=0.3)
 
 
@@ -117,6 +119,7 @@ def test_a_stack_runs_each_part_as_if_alone():
         np.testing.assert_allclose(part.rmse[:, 0], one.rmse["q1"], rtol=1e-12)
 
 
+@pytest.mark.slow
 def test_every_family_builds_and_runs_at_two_knob_values(setup):
     for name, fam in cmp.FAMILIES.items():
         knob = np.array(fam.grid[:2])
@@ -124,6 +127,7 @@ def test_every_family_builds_and_runs_at_two_knob_values(setup):
         assert res.size == 2 and np.all(np.isfinite(res.rmse)), name
 
 
+@pytest.mark.slow
 def test_fair_comparison_picks_the_best_point_within_the_budget(setup):
     fc = cmp.fair_comparison(setup)
     for n, fr in fc.frontiers.items():

@@ -109,3 +109,33 @@ def test_page_renders_cleanly_in_chromium(site, chapter):
         shots.mkdir(parents=True, exist_ok=True)
         page.screenshot(path=str(shots / f"{chapter}.png"), full_page=True)
     page.close()
+
+
+def _rgb(hex_colour: str) -> str:
+    h = hex_colour.lstrip("#")
+    return "rgb({}, {}, {})".format(*(int(h[i:i + 2], 16) for i in (0, 2, 4)))
+
+
+def test_scorecard_fits_the_column_and_colours_every_verdict(site):
+    from tspaper.paper.render import VERDICT_COLOURS
+
+    browser, base, _ = site
+    page = browser.new_page(viewport={"width": 1300, "height": 900})
+    page.goto(urljoin(base, "scorecard.html"), wait_until="load")
+    widths = page.evaluate("""() => {
+      const t = document.querySelector('table.scorecard');
+      const col = document.querySelector('main article') || document.querySelector('main');
+      return [t.getBoundingClientRect().width, col.getBoundingClientRect().width];
+    }""")
+    assert widths[0] <= widths[1] + 1, f"scorecard {widths[0]} px wider than column {widths[1]} px"
+    chips = page.evaluate("""() => Array.from(document.querySelectorAll('table.scorecard .sc-chip'))
+      .map(c => [c.textContent, getComputedStyle(c).backgroundColor])""")
+    rows = page.locator("table.scorecard tbody tr").count()
+    assert len(chips) == rows > 0
+    wrong = [(v, c) for v, c in chips if c != _rgb(VERDICT_COLOURS[v])]
+    assert not wrong, f"verdict chips without their colour: {wrong[:3]}"
+    assert page.locator(".sc-summary .sc-chip").count() >= 2
+    shots = ROOT / "_build" / "screenshots"
+    shots.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(shots / "scorecard-1300px.png"), full_page=True)
+    page.close()

@@ -150,3 +150,24 @@ def test_standard_controllers_are_fresh_on_every_call(design):
 def test_reduced_paper_model_blends_b_exactly(paper8):
     x = PAPER_REGION.sample(500, seed=8)
     assert np.abs(paper8["paper"].blend(x)[1] - d.state_matrices(x, P)[1]).max() < 1e-12
+
+
+def test_symmetric_input_form_is_exact_on_every_state():
+    m = audit.paper_reduced_model(P, PAPER_REGION, "rigorous")
+    alt = audit.symmetric_input_vertices(m)
+    xs = PAPER_REGION.sample(300, seed=4)
+    h = m.memberships(xs)
+    B_alt = np.einsum("nr,rij->nij", h, np.array([b for _, b in alt]))
+    B_true = d.state_matrices(xs, P)[1]
+    np.testing.assert_allclose(B_alt, B_true, atol=1e-9)
+    # ... yet its vertices differ from the printed form's.
+    assert not np.allclose(np.array([b for _, b in alt]), np.array([b for _, b in m.vertices()]))
+
+
+def test_printed_theorem1_accepts_a_stable_system_and_rejects_an_unstable_one():
+    from tspaper.ts.uncertainty import NormBounded
+    none = NormBounded(np.zeros((2, 1)), np.zeros((1, 2)))
+    stable = [(np.array([[-1.0, 0.0], [0.0, -2.0]]), np.zeros((2, 1)))]
+    unstable = [(np.array([[1.0, 0.0], [0.0, -2.0]]), np.zeros((2, 1)))]
+    assert audit.printed_theorem1(stable, none) == pytest.approx(-1.0, abs=1e-6)
+    assert audit.printed_theorem1(unstable, none) > 0

@@ -15,7 +15,7 @@ import pytest
 from tspaper.paper import claims
 
 pytestmark = [pytest.mark.filterwarnings("ignore:Solution may be inaccurate:UserWarning"),
-              pytest.mark.xdist_group("claims")]  # compute() once, on one worker
+              pytest.mark.xdist_group("claims"), pytest.mark.slow]  # compute() once, on one worker
 
 EXPECTED = Path(__file__).with_name("expected.json")
 

@@ -159,3 +159,55 @@ def convergence(factor: int = 10, **options) -> dict[str, dict[str, float]]:
     a = table4(substeps=base, design=design, **options)
     b = table4(substeps=base * factor, design=design, **options)
     return {k: {q: abs(a[k][q] - b[k][q]) / b[k][q] for q in a[k]} for k in a}
+
+
+def printed_theorem1(vertices, uncertainty: NormBounded, alpha: float = 0.0, *,
+                     X: ArrayLike | None = None, gains: ArrayLike | None = None,
+                     solver: str = "CLARABEL") -> float:
+    """Theorem 1 exactly as printed: phase-one value of its LMIs (negative: feasible).
+
+    The printed conditions are Ξ_ii < 0 and Ξ_ij + Ξ_ji < 0 with
+    Ξ_ij = [[Υ_ij, *], [W_a P, −γ I]],
+    Υ_ij = A_i P − B_i M_j + P A_iᵀ − M_jᵀ B_iᵀ + 2αP, one scalar γ, and
+    no γ H Hᵀ term (the W_b rows vanish: no premise of B is frozen). Here P
+    is the printed name of the LMI variable. The value returned is the least
+    t with every block <= t I, over P >= I (the conditions are homogeneous)
+    and t >= −1.
+
+    With ``X`` and ``gains`` given, P = X and M_i = F_i X are fixed and only
+    γ and t are free: the audit of a printed solution.
+    """
+    import cvxpy as cp
+
+    A = [np.asarray(a, float) for a, _ in vertices]
+    B = [np.asarray(b, float) for _, b in vertices]
+    n, r = A[0].shape[0], len(A)
+    Wa = np.asarray(uncertainty.W, float)
+    q = Wa.shape[0]
+    t, gamma = cp.Variable(), cp.Variable()
+    if X is None:
+        P = cp.Variable((n, n), symmetric=True)
+        M = [cp.Variable((B[0].shape[1], n)) for _ in range(r)]
+        cons = [P >> np.eye(n)]
+    else:
+        P = np.asarray(X, float)
+        M = [np.asarray(F, float) @ P for F in gains]
+        cons = []
+    cons += [gamma >= 1e-9, t >= -1]
+
+    def xi(i, j):
+        ups = A[i] @ P - B[i] @ M[j] + P @ A[i].T - M[j].T @ B[i].T + 2 * alpha * P
+        return cp.bmat([[ups, (Wa @ P).T], [Wa @ P, -gamma * np.eye(q)]])
+
+    size = n + q
+    for i in range(r):
+        blk = xi(i, i)
+        cons.append((blk + blk.T) / 2 << t * np.eye(size))
+        for j in range(i + 1, r):
+            blk = xi(i, j) + xi(j, i)
+            cons.append((blk + blk.T) / 2 << t * np.eye(size))
+    prob = cp.Problem(cp.Minimize(t), cons)
+    prob.solve(solver=solver)
+    if prob.status not in ("optimal", "optimal_inaccurate"):
+        raise RuntimeError(f"phase one of the printed Theorem 1 failed: {prob.status}")
+    return float(t.value)
