@@ -116,3 +116,8 @@ def test_reproduce_command_writes_results_and_figures(tmp_path):
     results = json.loads((tmp_path / "results.json").read_text())
     assert len(results["claims"]) == len(claims.load_registry())
     assert all((tmp_path / f).stat().st_size > 10_000 for f in results["figures"])
+    fair, mc = results["fair_comparison"], results["monte_carlo"]
+    assert set(fair["families"]) == set(mc["1 kHz, saturated"])
+    assert all(len(f["frontier"]["knob"]) == len(f["frontier"]["tracking_error"])
+               for f in fair["families"].values())
+    assert {s["runs"] for per in mc.values() for s in per.values()} == {1000}
