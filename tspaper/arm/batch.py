@@ -208,7 +208,8 @@ def simulate_batch(controller, arms: ArmBatch, *, model=PAPER_PARAMS,
     Raises
     ------
     ValueError
-        On a non-positive rate or fewer than one substep.
+        On a non-positive rate, fewer than one substep, or a noise period
+        that does not divide the batch size.
 
     Notes
     -----

@@ -3,9 +3,8 @@
 Each controller *family* is a law with one tuning knob (a gain scale or a
 bandwidth). :func:`frontiers` sweeps every knob on the nominal arm and
 :func:`pareto_front` keeps the non-dominated points of tracking error
-against effort; :func:`fair_comparison` compares the families at the
-effort of the certified T-S design, and picks each family's operating
-point there; :func:`monte_carlo` runs those operating points on the same
+against effort; :func:`fair_comparison` takes the effort of the certified
+T-S design as the budget and picks each family's best point within it; :func:`monte_carlo` runs those operating points on the same
 seeded sample of perturbed arms (:func:`sample_arms`). Everything runs on
 the batched simulator, :mod:`tspaper.arm.batch`, with all families stacked
 in one batch (:class:`Stack`).
@@ -192,7 +191,7 @@ class Family:
         The swept values.
     fixed : float or None
         A value given from outside (printed or designed gains), or None when
-        the operating point is chosen at the reference effort.
+        the operating point is the best swept point within the effort budget.
     build : callable
         ``build(setup, knob_values) -> controller`` with one set of gains per arm.
     """

@@ -131,7 +131,7 @@
   cell: cell-fair-verdict
   kind: claim
   published: joint-angle RMSE much smaller with T-S
-  why: certified T-S against the PID with the same feedforward, at equal effort and with sensor noise; against the plain PID it holds (side note in the comparison chapter)
+  why: certified T-S against the PID with the same feedforward, at equal effort and with sensor noise; the plain PID is a side note in the comparison chapter, and the first version's gains beat it without noise (simulation chapter)
 - id: path_coincides
   item: T-S path nearly coincides with the reference, PID deviates
   where: section 5, Fig. 2
