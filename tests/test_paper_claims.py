@@ -58,9 +58,15 @@ def _key_results(computed):
         "certified_alpha": cert.alpha,
         "certified_gain_norm": cert.gain_norm,
         "tracking_gain_norm": track.gain_norm,
-        "fair_tracking_error": [computed["_fair"].error(n) for n in sorted(computed["_fair"].runs)],
+        "fair_tracking_error": [computed.fair.error(n) for n in sorted(computed.fair.runs)],
         "verdicts": {r.id: r.verdict for r in claims.scorecard(computed)},
     }
+
+
+def test_values_hold_only_claims_and_the_rest_is_in_named_fields(computed):
+    ids = {e["id"] for e in claims.load_registry()}
+    assert set(computed.values) == ids
+    assert computed.runs and computed.fair.runs and "rmse" in computed.details
 
 
 def test_every_registry_claim_has_a_computed_value(computed):
@@ -75,7 +81,7 @@ def test_every_claim_links_to_a_labelled_cell_of_its_chapter():
 
 
 def test_scorecard_refuses_a_claim_without_value(computed):
-    partial = dict(computed)
+    partial = dict(computed.values)
     partial.pop("table4")
     with pytest.raises(KeyError, match="table4"):
         claims.scorecard(partial)

@@ -63,13 +63,11 @@ def reproduce(out: Path) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     progress = _Progress(7)
     computed = claims.compute(progress)
-    fair = computed.pop("_fair")
     progress("Monte Carlo")
     setup = comparison.Setup(PAPER_PARAMS)
-    mc = comparison.monte_carlo(setup, fair.knob, comparison.sample_arms())
+    mc = comparison.monte_carlo(setup, computed.fair.knob, comparison.sample_arms())
     progress("figures")
-    runs = computed.pop("_runs")
-    figs = paper_figures(runs, PAPER_PARAMS, paper.TABLE4)
+    figs = paper_figures(computed.runs, PAPER_PARAMS, paper.TABLE4)
     files = []
     for name, fig in figs.items():
         path = out / f"{name}.png"
@@ -80,9 +78,10 @@ def reproduce(out: Path) -> dict:
     progress.finish()
     results = {
         "claims": [vars(r) for r in rows],
-        "values": _jsonable({k: v for k, v in computed.items()}),
+        "values": _jsonable(computed.values),
+        "details": _jsonable(computed.details),
         "figures": files,
-        "fair_comparison": _jsonable(comparison.fair_summary(fair)),
+        "fair_comparison": _jsonable(comparison.fair_summary(computed.fair)),
         "monte_carlo": _jsonable(comparison.monte_carlo_summary(mc)),
     }
     (out / "results.json").write_text(json.dumps(results, indent=2))

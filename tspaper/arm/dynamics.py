@@ -39,6 +39,8 @@ __all__ = [
     "error_premise_variables",
     "bias_and_mass",
     "configuration_terms",
+    "mass_entries",
+    "inverse_mass_determinant",
     "accelerations",
     "MATH_BACKEND",
     "NUMPY_BACKEND",
@@ -66,6 +68,18 @@ def _is_single(*arrays, sizes) -> bool:
 # --------------------------------------------------------------------------
 # Backend-neutral kernels (numpy arrays or sympy expressions)
 # --------------------------------------------------------------------------
+def mass_entries(c, coeffs) -> tuple:
+    """(m11, m12, m22) of M(q) from c = cos q2; floats, arrays or sympy expressions."""
+    a1, a2, a3 = coeffs[:3]
+    return a1 + 2 * a2 * c, a3 + a2 * c, a3
+
+
+def inverse_mass_determinant(c, coeffs):
+    """z11 = 1/det M(q) from c = cos q2."""
+    m11, m12, m22 = mass_entries(c, coeffs)
+    return 1 / (m11 * m22 - m12 * m12)
+
+
 def _premise_list(q1, q2, dq1, dq2, p, xp, s1=None, s12=None) -> list:
     """z1…z11 in the paper's numbering, with the signs of z3 and z8 corrected.
 
@@ -77,9 +91,8 @@ def _premise_list(q1, q2, dq1, dq2, p, xp, s1=None, s12=None) -> list:
     c, s = xp.cos(q2), xp.sin(q2)
     s1 = xp.sinc(q1) if s1 is None else s1
     s12 = xp.sinc(q1 + q2) if s12 is None else s12
-    m11 = a1 + 2 * a2 * c
-    m12 = a3 + a2 * c
-    z11 = 1 / (m11 * a3 - m12 * m12)
+    m11, m12, _ = mass_entries(c, (a1, a2, a3))
+    z11 = inverse_mass_determinant(c, (a1, a2, a3))
     z10 = c * z11
     z5 = m12 * z11
     z1 = (-a3 * a5 * s12 + a5 * s12 * m12) * z11
@@ -124,9 +137,8 @@ def mass_matrix(q: ArrayLike, params) -> NDArray:
     q = np.asarray(q, dtype=float)
     a1, a2, a3, _, _ = lumped_coefficients(params)
     c = np.cos(q[..., 1])
-    m11 = a1 + 2 * a2 * c
-    m12 = a3 + a2 * c
-    m22 = np.full_like(c, a3)
+    m11, m12, m22 = mass_entries(c, (a1, a2, a3))
+    m22 = np.full_like(c, m22)
     return np.stack([np.stack([m11, m12], -1), np.stack([m12, m22], -1)], -2)
 
 
@@ -242,10 +254,10 @@ def configuration_terms(q1, q2, coeffs, xp=MATH_BACKEND) -> tuple:
     Split out so that a simulator evaluating friction and the first RK4
     stage at the same angles computes the trigonometry once.
     """
-    a1, a2, a3, a4, a5 = coeffs
+    _, a2, _, a4, a5 = coeffs
     c, s = xp.cos(q2), xp.sin(q2)
     g12 = a5 * xp.sin(q1 + q2)
-    return a2 * s, a4 * xp.sin(q1) + g12, g12, a1 + 2 * a2 * c, a3 + a2 * c, a3
+    return (a2 * s, a4 * xp.sin(q1) + g12, g12) + mass_entries(c, coeffs)
 
 
 def _bias_from(conf, dq1, dq2, k1, k2) -> tuple:

@@ -218,9 +218,9 @@ def gravity_model(params, region: Region, set_point: ArrayLike | None = None) ->
 
     def premises(e):
         e = np.asarray(e, float)
-        z11 = dynamics.error_premise_variables(e, params, xs)[..., 10]
-        return np.concatenate([np.stack([np.cos(xs[1] + e[..., 1]), z11], -1),
-                               _gravity_slopes(e, xs)], -1)
+        c = np.cos(xs[1] + e[..., 1])
+        z11 = dynamics.inverse_mass_determinant(c, params.coefficients)
+        return np.concatenate([np.stack([c, z11], -1), _gravity_slopes(e, xs)], -1)
 
     def matrices(zt):
         zt = np.asarray(zt, float)

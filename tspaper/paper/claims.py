@@ -11,14 +11,14 @@ from __future__ import annotations
 import warnings
 from dataclasses import dataclass
 from importlib import resources
-from typing import Callable
+from typing import Callable, Mapping
 
 import numpy as np
 
 from . import printed as paper
 
-__all__ = ["load_registry", "compute", "scorecard", "Verdict", "VERDICTS", "fair_items",
-           "FAIR_BASELINE"]
+__all__ = ["load_registry", "compute", "scorecard", "Computed", "Verdict", "VERDICTS",
+           "fair_items", "FAIR_BASELINE"]
 
 VERDICTS = ("reproduced", "reproduced within tolerance", "differs", "not reproducible",
             "paper inconsistent", "by construction")
@@ -59,10 +59,40 @@ def _also(entry: dict):
     return [_lookup(r) for r in entry["also_from"]]
 
 
-def compute(progress: Callable[[str], None] | None = None) -> dict[str, object]:
-    """Our value of every claim in the registry, keyed by claim id.
+@dataclass(frozen=True)
+class Computed:
+    """What :func:`compute` returns.
 
-    Numbers are plain floats and lists, so that the result is JSON-ready.
+    Attributes
+    ----------
+    values : dict
+        Our value of every claim, keyed by claim id; plain floats, lists,
+        booleans and strings (JSON-ready).
+    details : dict
+        Supporting numbers (JSON-ready).
+    runs : dict
+        The section-5 simulation runs (:class:`tspaper.arm.simulate.SimResult`).
+    fair : FairComparison
+        The fair comparison of :mod:`tspaper.arm.comparison`.
+
+    ``computed[claim_id]`` and ``claim_id in computed`` read :attr:`values`.
+    """
+
+    values: dict
+    details: dict
+    runs: dict
+    fair: object
+
+    def __getitem__(self, claim_id: str):
+        return self.values[claim_id]
+
+    def __contains__(self, claim_id: str) -> bool:
+        return claim_id in self.values
+
+
+def compute(progress: Callable[[str], None] | None = None) -> Computed:
+    """Our value of every claim in the registry, and what supports it.
+
     ``progress`` is called with a label before each stage. Clarabel's
     "Solution may be inaccurate" warnings are silenced inside this call
     only: every design is re-checked in numpy anyway.
@@ -130,15 +160,12 @@ def _compute(progress):
     judged = fair_items(fair, P)
     for k, v in judged.items():
         out[k] = v["fair"]
-    out["_details"] = {"fair_items": judged,
-                       "printed_gains_worst_eig": worst, "full_model_error": float(err),
-                       "rmse": {k: r.rmse for k, r in runs.items()}}
-    out["_runs"] = runs
-    out["_fair"] = fair
+    details = {"fair_items": judged, "printed_gains_worst_eig": worst,
+               "full_model_error": float(err), "rmse": {k: r.rmse for k, r in runs.items()}}
     for e in load_registry():
         if e["kind"] == "figure":
             out[e["id"]] = f"reproduced twin in {e['chapter']}"
-    return out
+    return Computed(out, details, runs, fair)
 
 
 #: The baseline the section-5 claims are judged against (see the comparison chapter).
@@ -252,8 +279,10 @@ def _verdict_of(entry: dict, ours, done: dict[str, str]) -> tuple[str, str]:
     raise ValueError(f"unknown claim kind {kind!r} in {entry['id']}")
 
 
-def scorecard(computed: dict | None = None) -> list[Verdict]:
+def scorecard(computed: Computed | Mapping | None = None) -> list[Verdict]:
     """Verdicts for every registry entry (computing our values if not given).
+
+    ``computed`` is a :class:`Computed`, or any mapping from claim id to value.
 
     Raises
     ------
