@@ -28,7 +28,7 @@ def main(n_arms: int = 1000) -> None:
     setup = cmp.Setup(P)
     ten = LPath(t_rest=4 / 3, t_segment=3.0)           # a 10 s version of the path
     sample = cmp.sample_arms(n_arms)
-    substeps = int(round(1e-3 / setup.plant_step))
+    substeps = setup.substeps()
     print(f"plant step {setup.plant_step * 1e3:g} ms ({substeps} RK4 steps per 1 kHz sample), "
           f"{n_arms} arms, path {setup.path.duration:g} s")
     print(f"{'family':8s} {'single 10 s run':>16s} {'x real time':>12s} "

@@ -179,16 +179,15 @@ def path_design(params=PAPER_PARAMS, path: LPath = DEFAULT_PATH,
     InfeasibleLMI, LMINumericalError
         If the design is not certified at ``alpha``.
     """
-    design = path_designs(params, path, (alpha,))[alpha]
+    design = _path_solve(params, path, alpha)
     if isinstance(design, Exception):
         raise design
     return design
 
 
-@lru_cache(maxsize=8)
 def path_designs(params=PAPER_PARAMS, path: LPath = DEFAULT_PATH,
                  alphas: tuple = (REGULATOR_ALPHA,)) -> dict:
-    """:func:`path_design` for several decay rates, with the LMIs compiled once.
+    """:func:`path_design` for several decay rates; the LMIs are compiled once per path.
 
     Returns
     -------
@@ -196,17 +195,27 @@ def path_designs(params=PAPER_PARAMS, path: LPath = DEFAULT_PATH,
         alpha -> RegulatorDesign, or the exception (InfeasibleLMI or
         LMINumericalError) that the solve ended with.
     """
-    from ..ts.lmi import InfeasibleLMI, LMINumericalError
+    return {a: _path_solve(params, path, a) for a in alphas}
 
+
+@lru_cache(maxsize=8)
+def _path_problem(params, path: LPath) -> tuple:
+    """The regulator LMIs at the start of ``path``, compiled once: (problem, x*, G(q*), limits)."""
     xs = np.r_[path.reference(np.array([0.0]), params).q[0], 0.0, 0.0]
     prob, offset, limit = regulator_problem(params, xs[:2])
-    out = {}
-    for a in alphas:
-        try:
-            out[a] = RegulatorDesign(prob.solve(a), xs, offset, limit, SAMPLE_PERIOD, 1.0)
-        except (InfeasibleLMI, LMINumericalError) as exc:
-            out[a] = exc
-    return out
+    return prob, xs, offset, limit
+
+
+@lru_cache(maxsize=64)
+def _path_solve(params, path: LPath, alpha: float):
+    """One solve of :func:`_path_problem` at ``alpha``: the design, or the exception."""
+    from ..ts.lmi import InfeasibleLMI, LMINumericalError
+
+    prob, xs, offset, limit = _path_problem(params, path)
+    try:
+        return RegulatorDesign(prob.solve(alpha), xs, offset, limit, SAMPLE_PERIOD, 1.0)
+    except (InfeasibleLMI, LMINumericalError) as exc:
+        return exc
 
 
 def legacy_design(params=PAPER_PARAMS, alpha: float = CERTIFIED_ALPHA,

@@ -46,10 +46,8 @@ def _published(entry: dict):
     registry's description of a statement."""
     if "published_from" in entry:
         table = _lookup(entry["published_from"])
-        if entry["published_from"] == "TABLE4":
-            return [[table[c][q] for q in ("q1", "q2", "dq1", "dq2")] for c in ("ts", "pid")]
-        if isinstance(table, dict):
-            return list(table.values())
+        if isinstance(table, dict):        # a table's rows, or one row of labelled values
+            return [list(v.values()) if isinstance(v, dict) else v for v in table.values()]
         return np.asarray(table).tolist()
     return entry.get("published")
 
@@ -181,10 +179,11 @@ def fair_items(fair, params) -> dict[str, dict]:
     ``detail``. ``fair`` is a :class:`tspaper.arm.comparison.FairComparison`.
     """
     ts = fair.runs["ts"].rmse[0]
+    dev_ts = fair.tip_deviation("ts", params)
     out = {}
     for key, base in (("fair", FAIR_BASELINE), ("plain", "pid")):
         b = fair.runs[base].rmse[0]
-        dev_ts, dev_b = fair.tip_deviation("ts", params), fair.tip_deviation(base, params)
+        dev_b = fair.tip_deviation(base, params)
         ratios = [float(b[k] / ts[k]) for k in (2, 3)]
         out[key] = {
             "ts_beats_pid": (bool(ts[0] < b[0] and ts[1] < b[1]),
