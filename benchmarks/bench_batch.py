@@ -12,39 +12,65 @@ import sys
 import warnings
 
 import numpy as np
-
 from _timing import best_time
+
 from tspaper.arm import PAPER_PARAMS as P
-from tspaper.arm import batch, comparison as cmp, simulate
+from tspaper.arm import batch, simulate
+from tspaper.arm import comparison as cmp
 from tspaper.arm.trajectory import LPath
 
 warnings.filterwarnings("ignore", message="Solution may be inaccurate")
 
-KNOB = {"pid": 1.0, "pid+G": 22.6, "pid+FF": 22.6, "ct": 32.0, "lqr": 45.3, "ts": 0.2,
-        "ts-old": 1.0}
+KNOB = {
+    "pid": 1.0,
+    "pid+G": 22.6,
+    "pid+FF": 22.6,
+    "ct": 32.0,
+    "lqr": 45.3,
+    "ts": 0.2,
+    "ts-old": 1.0,
+}
 
 
 def main(n_arms: int = 1000) -> None:
     setup = cmp.Setup(P)
-    ten = LPath(t_rest=4 / 3, t_segment=3.0)           # a 10 s version of the path
+    ten = LPath(t_rest=4 / 3, t_segment=3.0)  # a 10 s version of the path
     sample = cmp.sample_arms(n_arms)
     substeps = setup.substeps()
-    print(f"plant step {setup.plant_step * 1e3:g} ms ({substeps} RK4 steps per 1 kHz sample), "
-          f"{n_arms} arms, path {setup.path.duration:g} s")
-    print(f"{'family':8s} {'single 10 s run':>16s} {'x real time':>12s} "
-          f"{'batch':>9s} {'runs/s':>8s} {'vs single':>10s}")
+    print(
+        f"plant step {setup.plant_step * 1e3:g} ms ({substeps} RK4 steps per 1 kHz sample), "
+        f"{n_arms} arms, path {setup.path.duration:g} s"
+    )
+    print(
+        f"{'family':8s} {'single 10 s run':>16s} {'x real time':>12s} "
+        f"{'batch':>9s} {'runs/s':>8s} {'vs single':>10s}"
+    )
     for name, knob in KNOB.items():
         make = lambda: cmp.FAMILIES[name].build(setup, np.array([knob]))
-        make()                                            # designs solved outside the timing
-        t_one, _ = best_time(lambda: simulate.simulate(make(), path=ten, substeps=substeps,
-                                                       noise=setup.noise), 2)
+        make()  # designs solved outside the timing
+        t_one, _ = best_time(
+            lambda: simulate.simulate(
+                make(), path=ten, substeps=substeps, noise=setup.noise
+            ),
+            2,
+        )
         # (setup.single_run runs the 9 s path; the target is stated for 10 s)
-        t_batch, _ = best_time(lambda: batch.simulate_batch(
-            make(), sample.arms, model=P, path=setup.path, substeps=substeps,
-            noise=setup.noise), 1)
+        t_batch, _ = best_time(
+            lambda: batch.simulate_batch(
+                make(),
+                sample.arms,
+                model=P,
+                path=setup.path,
+                substeps=substeps,
+                noise=setup.noise,
+            ),
+            1,
+        )
         per_run_single = t_one * setup.path.duration / ten.duration
-        print(f"{name:8s} {t_one:14.3f} s {ten.duration / t_one:11.1f}x "
-              f"{t_batch:7.1f} s {n_arms / t_batch:8.1f} {per_run_single * n_arms / t_batch:9.1f}x")
+        print(
+            f"{name:8s} {t_one:14.3f} s {ten.duration / t_one:11.1f}x "
+            f"{t_batch:7.1f} s {n_arms / t_batch:8.1f} {per_run_single * n_arms / t_batch:9.1f}x"
+        )
 
 
 if __name__ == "__main__":

@@ -34,6 +34,7 @@ def main():
         A, B = m.blend(xs)
         At, Bt = dynamics.state_matrices(xs, P)
         assert np.abs(A - At).max() < 1e-10
+
     t_full = best_of(build_and_check, 1, 3)
     print(f"2048-rule model + check at 1e4:     {t_full:8.3f} s")
 

@@ -21,9 +21,11 @@ def main():
         grid = examples.feasibility_map([name])[name]
         dt = time.perf_counter() - t0
         total += dt
-        print(f"{name:10s}: {dt:6.2f} s, {int((grid == 'certified').sum()):3d} certified, "
-              f"{int((grid == 'numerical failure').sum()):2d} numerical failures "
-              f"of {grid.size}")
+        print(
+            f"{name:10s}: {dt:6.2f} s, {int((grid == 'certified').sum()):3d} certified, "
+            f"{int((grid == 'numerical failure').sum()):2d} numerical failures "
+            f"of {grid.size}"
+        )
     print(f"all five relaxations: {total:6.2f} s (target <= 20 s)")
 
 

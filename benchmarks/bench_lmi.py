@@ -11,6 +11,7 @@ import time
 import warnings
 
 from _timing import best_time as timed
+
 from tspaper.arm import PAPER_PARAMS as P
 from tspaper.arm import designs, models, premises
 from tspaper.paper import audit
@@ -20,15 +21,20 @@ warnings.filterwarnings("ignore", message="Solution may be inaccurate")
 
 #: Kept premises for r = 4, 8, …, 64 rules (z5, z10 and z11 enter B, so they
 #: cannot be frozen; with z5 = a2 z10 + a3 z11 substituted, two premises give 4 rules).
-KEPT = (("z10", "z11"), ("z5", "z10", "z11"), ("z5", "z10", "z11", "z2"),
-        ("z5", "z10", "z11", "z2", "z1"), ("z5", "z10", "z11", "z2", "z1", "z6"))
+KEPT = (
+    ("z10", "z11"),
+    ("z5", "z10", "z11"),
+    ("z5", "z10", "z11", "z2"),
+    ("z5", "z10", "z11", "z2", "z1"),
+    ("z5", "z10", "z11", "z2", "z1", "z6"),
+)
 
 
 def compile_and_solve(model):
     """(compile seconds, solve seconds, outcome) of one attempt at alpha = 0."""
     t0 = time.perf_counter()
     prob = lmi.PDCProblem(model)
-    prob.compile()                                   # cvxpy canonicalisation, cached
+    prob.compile()  # cvxpy canonicalisation, cached
     t1 = time.perf_counter()
     out = prob.try_solve(0.0)
     return t1 - t0, time.perf_counter() - t1, out.status
@@ -45,29 +51,42 @@ def main():
     m8 = audit.paper_reduced_model(P, premises.PAPER_REGION, "rigorous")
     t, out = timed(lambda: lmi.try_design(m8))
     print(f"8-rule robust design attempt ({out.status}):  {t:7.3f} s")
-    t, (d, hist) = timed(lambda: lmi.max_decay_rate(trap, gain_bound=mu, tol=1e-2,
-                                                    alpha_max=50), 1)
+    t, (d, hist) = timed(
+        lambda: lmi.max_decay_rate(trap, gain_bound=mu, tol=1e-2, alpha_max=50), 1
+    )
     print(f"alpha bisection ({len(hist)} solves, alpha={d.alpha:.3f}): {t:7.3f} s")
-    for solver, opts in (("CLARABEL", {}), ("CVXOPT", {}), ("SCS", {"max_iters": 20000})):
-        t, out = timed(lambda: lmi.try_design(trap, 1.0, gain_bound=mu, solver=solver,
-                                              **opts), 1)
+    for solver, opts in (
+        ("CLARABEL", {}),
+        ("CVXOPT", {}),
+        ("SCS", {"max_iters": 20000}),
+    ):
+        t, out = timed(
+            lambda: lmi.try_design(trap, 1.0, gain_bound=mu, solver=solver, **opts), 1
+        )
         print(f"solver {solver:9s} ({out.status}):            {t:7.3f} s")
     for form in ("paper", "rigorous"):
         m = audit.paper_reduced_model(P, premises.PAPER_REGION, form)
         for name in lmi.RELAXATIONS:
             t, out = timed(lambda: lmi.try_design(m, 0.0, relaxation=name), 1)
-            print(f"paper's 8-rule model, {form:8s} uncertainty, {name:9s}: {out.status:17s} "
-                  f"{t:7.2f} s")
+            print(
+                f"paper's 8-rule model, {form:8s} uncertainty, {name:9s}: {out.status:17s} "
+                f"{t:7.2f} s"
+            )
     region = premises.PAPER_REGION
     for kept in KEPT:
         if 2 ** len(kept) > args.max_rules:
             break
-        m = (models.coupled_reduced_model(P, region) if len(kept) == 2
-             else models.reduced_model(P, region, kept=kept))
+        m = (
+            models.coupled_reduced_model(P, region)
+            if len(kept) == 2
+            else models.reduced_model(P, region, kept=kept)
+        )
         tc, ts, status = compile_and_solve(m)
         r = m.rules
-        print(f"r = {r:3d} rules, {r * (r + 1) // 2:5d} LMIs ({status}): compile {tc:7.2f} s, "
-              f"solve {ts:7.2f} s, total {tc + ts:7.2f} s")
+        print(
+            f"r = {r:3d} rules, {r * (r + 1) // 2:5d} LMIs ({status}): compile {tc:7.2f} s, "
+            f"solve {ts:7.2f} s, total {tc + ts:7.2f} s"
+        )
 
 
 if __name__ == "__main__":

@@ -6,6 +6,7 @@ Run: python benchmarks/bench_simulate.py
 import warnings
 
 from _timing import best_time
+
 from tspaper.arm import PAPER_PARAMS as P
 from tspaper.arm import designs, simulate
 from tspaper.arm.trajectory import DEFAULT_PATH
@@ -24,8 +25,10 @@ def main():
     T = DEFAULT_PATH.duration
     for name, make in factories.items():
         t = best(lambda: simulate.simulate(make()))
-        print(f"{name:9s}: {t:6.3f} s for a {T:.0f} s run ({T / t:5.1f}x real time, "
-              f"{t * 10 / T:5.3f} s per 10 s)")
+        print(
+            f"{name:9s}: {t:6.3f} s for a {T:.0f} s run ({T / t:5.1f}x real time, "
+            f"{t * 10 / T:5.3f} s per 10 s)"
+        )
     t = best(lambda: audit.table4(design=design))
     print(f"table4 (4 controllers, design given): {t:6.3f} s")
     t = best(lambda: audit.table4(), 1)

@@ -35,7 +35,9 @@ def main(a: str, b: str) -> int:
     ga, gb = glued(Path(a)), glued(Path(b))
     keys = sorted(set(ga) | set(gb))
     differ = [k for k in keys if ga.get(k) != gb.get(k)]
-    print(f"{len(keys)} glued values and tables; {len(differ)} differ (timing table excluded)")
+    print(
+        f"{len(keys)} glued values and tables; {len(differ)} differ (timing table excluded)"
+    )
     for k in differ:
         print(f"  {k}: {ga.get(k)!r:.100} != {gb.get(k)!r:.100}")
     return 1 if differ else 0

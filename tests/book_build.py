@@ -32,8 +32,9 @@ def _config(tmp: Path) -> Path:
     # Force execution: never trust a cache in a test.
     cfg["execute"]["execute_notebooks"] = "force"
     cfg["bibtex_bibfiles"] = [str(BOOK / f) for f in cfg["bibtex_bibfiles"]]
-    cfg["sphinx"]["local_extensions"] = {k: str(ROOT / v) for k, v in
-                                         cfg["sphinx"]["local_extensions"].items()}
+    cfg["sphinx"]["local_extensions"] = {
+        k: str(ROOT / v) for k, v in cfg["sphinx"]["local_extensions"].items()
+    }
     mathjax = os.environ.get("TSPAPER_MATHJAX_DIR")
     if mathjax:
         # Serve MathJax from the build itself (the CI machine has no CDN).
@@ -47,9 +48,22 @@ def _config(tmp: Path) -> Path:
 
 
 def build(tmp: Path) -> Build:
-    exe = shutil.which("jupyter-book") or str(Path(sys.executable).with_name("jupyter-book"))
+    exe = shutil.which("jupyter-book") or str(
+        Path(sys.executable).with_name("jupyter-book")
+    )
     out = tmp / "out"
-    cmd = [exe, "build", "book/", "--path-output", str(out), "--all", "-W", "-n",
-           "--keep-going", "--config", str(_config(tmp))]
+    cmd = [
+        exe,
+        "build",
+        "book/",
+        "--path-output",
+        str(out),
+        "--all",
+        "-W",
+        "-n",
+        "--keep-going",
+        "--config",
+        str(_config(tmp)),
+    ]
     proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
     return Build(proc.returncode, proc.stdout + proc.stderr, out / "_build" / "html")

@@ -12,6 +12,7 @@ settings.load_profile("repro")
 @pytest.fixture(scope="session")
 def params():
     from tspaper.arm import PAPER_PARAMS
+
     return PAPER_PARAMS
 
 
@@ -23,4 +24,5 @@ def rng():
 @pytest.fixture(scope="session")
 def built_book(tmp_path_factory):
     from .book_build import build
+
     return build(tmp_path_factory.mktemp("book"))

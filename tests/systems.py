@@ -2,8 +2,12 @@
 
 import numpy as np
 
-from tspaper.ts.examples import (FANG2006_A_GRID, FANG2006_B_GRID, CartPendulum,
-                                fang2006_vertices)
+from tspaper.ts.examples import (
+    FANG2006_A_GRID,
+    FANG2006_B_GRID,
+    CartPendulum,
+    fang2006_vertices,
+)
 
 #: x'' = 2x + u: one unstable vertex.
 UNSTABLE = (np.array([[0.0, 1.0], [2.0, 0.0]]), np.array([[0.0], [1.0]]))
@@ -24,11 +28,17 @@ fang_system = fang2006_vertices
 
 def blended_loops(design, samples=500, seed=0, vertices=None):
     """Σ h_i A_i − (Σ h_i B_i)(Σ h_j F_j) at the vertices, edge midpoints and
-    Dirichlet samples of the simplex."""
+    Dirichlet samples of the simplex.
+    """
     A, B = (design.A, design.B) if vertices is None else vertices
     r = len(A)
     rng = np.random.default_rng(seed)
-    mids = [(np.eye(r)[i] + np.eye(r)[j]) / 2 for i in range(r) for j in range(i + 1, r)]
-    h = np.concatenate([np.eye(r), np.reshape(mids, (-1, r)), rng.dirichlet(np.ones(r), samples)])
-    return (np.tensordot(h, A, axes=(1, 0))
-            - np.tensordot(h, B, axes=(1, 0)) @ np.tensordot(h, design.F, axes=(1, 0)))
+    mids = [
+        (np.eye(r)[i] + np.eye(r)[j]) / 2 for i in range(r) for j in range(i + 1, r)
+    ]
+    h = np.concatenate(
+        [np.eye(r), np.reshape(mids, (-1, r)), rng.dirichlet(np.ones(r), samples)]
+    )
+    return np.tensordot(h, A, axes=(1, 0)) - np.tensordot(
+        h, B, axes=(1, 0)
+    ) @ np.tensordot(h, design.F, axes=(1, 0))

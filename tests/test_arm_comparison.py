@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from tspaper.arm import PAPER_PARAMS as P
-from tspaper.arm import batch, comparison as cmp, controllers, dynamics, simulate
+from tspaper.arm import batch, controllers, dynamics, simulate
+from tspaper.arm import comparison as cmp
 from tspaper.arm.trajectory import LPath
 
 pytestmark = pytest.mark.filterwarnings("ignore:Solution may be inaccurate:UserWarning")
@@ -28,9 +29,15 @@ def test_pareto_front_keeps_exactly_the_non_dominated_points():
     # Brute force: i is on the front iff no j is at least as good in both and better in one.
     c, e = np.array(cost), np.array(err)
     ok = np.isfinite(c) & np.isfinite(e)
-    brute = [i for i in range(len(c)) if ok[i] and not any(
-        ok[j] and c[j] <= c[i] and e[j] <= e[i] and (c[j] < c[i] or e[j] < e[i])
-        for j in range(len(c)))]
+    brute = [
+        i
+        for i in range(len(c))
+        if ok[i]
+        and not any(
+            ok[j] and c[j] <= c[i] and e[j] <= e[i] and (c[j] < c[i] or e[j] < e[i])
+            for j in range(len(c))
+        )
+    ]
     assert sorted(front.tolist()) == brute
 
 
@@ -67,11 +74,14 @@ def test_linearisation_matches_the_response_to_a_small_error():
     ref = SHORT.reference(t, P)
     A, B = controllers.reference_linearisation(P, ref)
     e = np.array([1e-4, -2e-4, 3e-4, 1e-4])
-    ff = (dynamics.inverse_dynamics(ref.q, ref.dq, ref.ddq, P)
-          - dynamics.gravity_torque(ref.q, P))
+    ff = dynamics.inverse_dynamics(ref.q, ref.dq, ref.ddq, P) - dynamics.gravity_torque(
+        ref.q, P
+    )
     x = ref.x[1] + e
     f = dynamics.forward_dynamics(x, ff[1] + dynamics.gravity_torque(x[:2], P), P)
-    f0 = dynamics.forward_dynamics(ref.x[1], ff[1] + dynamics.gravity_torque(ref.q[1], P), P)
+    f0 = dynamics.forward_dynamics(
+        ref.x[1], ff[1] + dynamics.gravity_torque(ref.q[1], P), P
+    )
     np.testing.assert_allclose(f - f0, A[1] @ e, atol=1e-6)
 
 
@@ -96,7 +106,11 @@ def test_tip_payload_moves_mass_centre_and_inertia_as_physics_says():
 
 
 def test_the_arm_sample_is_seeded_and_inside_its_ranges():
-    a, b, c = cmp.sample_arms(40, seed=5), cmp.sample_arms(40, seed=5), cmp.sample_arms(40, 6)
+    a, b, c = (
+        cmp.sample_arms(40, seed=5),
+        cmp.sample_arms(40, seed=5),
+        cmp.sample_arms(40, 6),
+    )
     np.testing.assert_array_equal(a.arms.k1, b.arms.k1)
     assert not np.array_equal(a.arms.k1, c.arms.k1)
     ts = a.arms.tau_s
@@ -109,11 +123,14 @@ def test_the_arm_sample_is_seeded_and_inside_its_ranges():
 
 
 def test_a_stack_runs_each_part_as_if_alone():
-    pid = lambda: controllers.PID(*controllers.pid_gains(P, 10.0, [1.3, -1.7]), params=P,
-                                  compensation="gravity")
+    pid = lambda: controllers.PID(
+        *controllers.pid_gains(P, 10.0, [1.3, -1.7]), params=P, compensation="gravity"
+    )
     ct = lambda: controllers.ComputedTorque(P, omega=15.0)
     stack = cmp.Stack([(pid(), 2), (ct(), 1)])
-    res = stack.split(batch.simulate_batch(stack, batch.ArmBatch.of(P, size=3), path=SHORT))
+    res = stack.split(
+        batch.simulate_batch(stack, batch.ArmBatch.of(P, size=3), path=SHORT)
+    )
     for part, make in zip(res, (pid, ct)):
         one = simulate.simulate(make(), path=SHORT)
         np.testing.assert_allclose(part.rmse[:, 0], one.rmse["q1"], rtol=1e-12)
@@ -163,14 +180,29 @@ def test_every_controller_sees_the_same_noise_on_the_same_arm(setup):
     sample = cmp.sample_arms(3, seed=2)
     build = lambda: cmp.FAMILIES["pid+G"].build(setup, np.array([8.0]))
     twin = cmp.Stack([(build(), 3), (build(), 3)])
-    res = twin.split(batch.simulate_batch(twin, cmp._tile(sample.arms, 2), model=P, path=SHORT,
-                                          substeps=setup.substeps(), noise=setup.noise,
-                                          noise_period=3))
+    res = twin.split(
+        batch.simulate_batch(
+            twin,
+            cmp._tile(sample.arms, 2),
+            model=P,
+            path=SHORT,
+            substeps=setup.substeps(),
+            noise=setup.noise,
+            noise_period=3,
+        )
+    )
     np.testing.assert_array_equal(res[0].rmse, res[1].rmse)
     alone = cmp._run(setup, {"pid+G": 8.0}, sample.arms)["pid+G"]
     np.testing.assert_array_equal(alone.rmse, res[0].rmse)
     # Without a common period the two copies would see different noise.
-    free = twin.split(batch.simulate_batch(twin, cmp._tile(sample.arms, 2), model=P,
-                                           path=SHORT, substeps=setup.substeps(),
-                                           noise=setup.noise))
+    free = twin.split(
+        batch.simulate_batch(
+            twin,
+            cmp._tile(sample.arms, 2),
+            model=P,
+            path=SHORT,
+            substeps=setup.substeps(),
+            noise=setup.noise,
+        )
+    )
     assert not np.array_equal(free[0].rmse, free[1].rmse)

@@ -26,7 +26,7 @@ def test_regulator_meets_the_targets_of_its_specification(regulator):
     assert pdc.report.certified and lmi.simplex_check(pdc).passed
     r = pdc.rules
     vertex_poles = lmi.closed_loop_eigenvalues(pdc)[np.arange(r), np.arange(r)]
-    assert np.abs(vertex_poles).max() <= 200          # |λ| h <= 0.2 at 1 kHz
+    assert np.abs(vertex_poles).max() <= 200  # |λ| h <= 0.2 at 1 kHz
     c, rad = designs.POLE_DISK
     assert np.all(np.abs(vertex_poles - c) < rad)
     assert pdc.gain_norm <= 300
@@ -39,12 +39,19 @@ def test_regulator_torque_bound_holds_on_its_ellipsoid(regulator):
     rng = np.random.default_rng(3)
     d = rng.normal(size=(4000, 4))
     P_ = regulator.pdc.lyapunov
-    e = d * np.sqrt(regulator.ellipsoid_level / np.einsum("ni,ij,nj->n", d, P_, d))[:, None]
+    e = (
+        d
+        * np.sqrt(regulator.ellipsoid_level / np.einsum("ni,ij,nj->n", d, P_, d))[
+            :, None
+        ]
+    )
     u = np.abs(np.einsum("jmn,kn->kjm", regulator.F, e)).max(axis=(0, 1))
     assert np.all(u <= (regulator.torque_limit - np.abs(regulator.offset)) * (1 + 1e-6))
 
 
-def test_regulator_ellipsoid_lies_in_its_region_and_beats_the_legacy_one(regulator, certified):
+def test_regulator_ellipsoid_lies_in_its_region_and_beats_the_legacy_one(
+    regulator, certified
+):
     ext = designs.ellipsoid_extents(regulator.X, regulator.ellipsoid_level)
     assert np.all(ext <= regulator.region.box[:, 1] * (1 + 1e-6))
     legacy = designs.ellipsoid_extents(certified.X, lmi.invariant_level(certified))
@@ -53,9 +60,14 @@ def test_regulator_ellipsoid_lies_in_its_region_and_beats_the_legacy_one(regulat
 
 def test_regulator_certificate_holds_on_the_frozen_true_arm(regulator):
     exact = lambda e: dynamics.state_matrices_from_premises(  # noqa: E731
-        dynamics.error_premise_variables(e, P, regulator.set_point), P)
-    check = lmi.frozen_check(regulator.pdc, exact, regulator.pdc.model.memberships,
-                             regulator.region.sample(5000, seed=4))
+        dynamics.error_premise_variables(e, P, regulator.set_point), P
+    )
+    check = lmi.frozen_check(
+        regulator.pdc,
+        exact,
+        regulator.pdc.model.memberships,
+        regulator.region.sample(5000, seed=4),
+    )
     assert check.passed, check.where
 
 
@@ -65,7 +77,9 @@ def test_legacy_loop_is_unstable_at_1khz_and_the_regulator_is_not(regulator, cer
 
 
 def test_sampled_regulation_stays_in_the_ellipsoid_and_decays(regulator):
-    runs = designs.regulation_runs(regulator, designs.boundary_states(regulator, 3), 2.0)
+    runs = designs.regulation_runs(
+        regulator, designs.boundary_states(regulator, 3), 2.0
+    )
     for r in runs:
         ratio = regulator.in_ellipsoid(r.x) / np.exp(-2 * regulator.alpha * r.t)
         # RK4 at 1 kHz and zero-order hold: allow rounding above the bound only.
@@ -77,10 +91,12 @@ def test_error_premises_reproduce_the_shifted_dynamics():
     rng = np.random.default_rng(0)
     qs = np.array([1.49, -1.9, 0.0, 0.0])
     e, v = rng.uniform(-1, 1, (50, 4)), rng.uniform(-5, 5, (50, 2))
-    A, B = dynamics.state_matrices_from_premises(dynamics.error_premise_variables(e, P, qs), P)
+    A, B = dynamics.state_matrices_from_premises(
+        dynamics.error_premise_variables(e, P, qs), P
+    )
     lhs = np.einsum("nij,nj->ni", A, e) + np.einsum("nij,nj->ni", B, v)
     rhs = dynamics.forward_dynamics(qs + e, dynamics.gravity_torque(qs[:2], P) + v, P)
-    assert np.abs(lhs - rhs).max() < 1e-10     # an identity: rounding only
+    assert np.abs(lhs - rhs).max() < 1e-10  # an identity: rounding only
 
 
 def test_certified_design_has_the_documented_options(certified):
@@ -99,15 +115,20 @@ def test_certified_design_re_verifies(certified):
 
 def test_certificate_holds_on_the_frozen_true_system(certified):
     xs = designs.CERTIFIED_REGION.sample(5000, seed=10)
-    check = lmi.frozen_check(certified, lambda x: dynamics.state_matrices(x, P),
-                             certified.model.memberships, xs)
+    check = lmi.frozen_check(
+        certified,
+        lambda x: dynamics.state_matrices(x, P),
+        certified.model.memberships,
+        xs,
+    )
     assert check.passed, check.where
 
 
 def test_certificate_holds_for_the_nonlinear_arm(certified):
     xs = designs.CERTIFIED_REGION.sample(20_000, seed=11)
     v = lmi.lyapunov_derivative_check(
-        certified, lambda x: dynamics.forward_dynamics(x, certified.control(x), P), xs)
+        certified, lambda x: dynamics.forward_dynamics(x, certified.control(x), P), xs
+    )
     V = np.einsum("ni,ij,nj->n", xs, certified.lyapunov, xs)
     assert np.all(v / V < 0)
 
@@ -131,11 +152,16 @@ def test_scs_gives_the_same_verdicts_as_clarabel():
     # Both solvers' certificates of infeasibility (the phase-one diagnosis
     # with SCS takes tens of seconds and is not what is compared here).
     for solver in ("CLARABEL", "SCS"):
-        assert lmi.try_design(model, 0.0, gain_bound=300.0, solver=solver).status == "infeasible"
+        assert (
+            lmi.try_design(model, 0.0, gain_bound=300.0, solver=solver).status
+            == "infeasible"
+        )
     A = np.array([[0.0, 1.0], [2.0, 0.0]]), np.array([[0.0], [1.0]])
     a = lmi.design_pdc([A], 1.0, solver="CLARABEL")
     # SCS's own tolerances are eps_abs / eps_rel: ``eps`` is the LMI margin.
-    b = lmi.design_pdc([A], 1.0, solver="SCS", eps_abs=1e-9, eps_rel=1e-9, max_iters=200_000)
+    b = lmi.design_pdc(
+        [A], 1.0, solver="SCS", eps_abs=1e-9, eps_rel=1e-9, max_iters=200_000
+    )
     assert a.report.certified and b.report.certified
     # The objective trace(X) fixes X (strictly convex in this case); the M_i,
     # and so the gains, are not unique, so only X is compared.
@@ -148,7 +174,9 @@ def test_tuan_relaxation_accepts_the_certified_wtg_design(certified):
     from dataclasses import replace
 
     assert certified.relaxation == "wtg"
-    assert lmi.verify(replace(certified, relaxation="tuan"), margin=lmi.MARGIN * lmi.EPS).certified
+    assert lmi.verify(
+        replace(certified, relaxation="tuan"), margin=lmi.MARGIN * lmi.EPS
+    ).certified
 
 
 def test_descriptor_model_reproduces_the_arm_up_to_its_coriolis_uncertainty():
@@ -161,7 +189,9 @@ def test_descriptor_model_reproduces_the_arm_up_to_its_coriolis_uncertainty():
     A = np.einsum("ni,iab->nab", dm.h(x), dm.A)
     rhs = np.einsum("nab,nb->na", A, x) + u @ dm.B[0].T
     lhs = np.einsum("nab,nb->na", E, dynamics.forward_dynamics(x, u, P))
-    coriolis = np.einsum("nab,nb->na", dynamics.coriolis_matrix(x[:, :2], x[:, 2:], P), x[:, 2:])
+    coriolis = np.einsum(
+        "nab,nb->na", dynamics.coriolis_matrix(x[:, :2], x[:, 2:], P), x[:, 2:]
+    )
     # The frozen Coriolis term is the only difference; rounding otherwise.
     assert np.abs(lhs[:, 2:] - rhs[:, 2:] + coriolis).max() < 1e-10
     assert np.abs(lhs[:, :2] - rhs[:, :2]).max() < 1e-12
@@ -170,8 +200,11 @@ def test_descriptor_model_reproduces_the_arm_up_to_its_coriolis_uncertainty():
 def test_descriptor_design_is_certified_on_the_frozen_true_arm():
     d = designs.descriptor_design(P)
     assert d.certified
-    check = lmi.descriptor_frozen_check(d, lambda e: dynamics.state_matrices(e, P),
-                                        designs.REGULATOR_REGION.sample(5000, seed=9))
+    check = lmi.descriptor_frozen_check(
+        d,
+        lambda e: dynamics.state_matrices(e, P),
+        designs.REGULATOR_REGION.sample(5000, seed=9),
+    )
     assert check.passed, check.where
     ext = designs.ellipsoid_extents(d.X1)
     assert np.all(ext <= designs.REGULATOR_REGION.box[:, 1] * (1 + 1e-6))
@@ -183,8 +216,13 @@ def test_descriptor_least_scale_bound_holds_on_its_ellipsoid():
     dm = descriptor_model(P, designs.REGULATOR_REGION)
     lim = designs.torque_limits(P)
     x0 = np.array([[0.3, 0.3, 0.0, 0.0], [-0.3, 0.3, 0.0, 0.0]])
-    d = lmi.design_descriptor_pdc(dm, designs.REGULATOR_ALPHA, input_bound=lim,
-                                  inside=designs.REGULATOR_REGION.box[:, 1], least_scale_from=x0)
+    d = lmi.design_descriptor_pdc(
+        dm,
+        designs.REGULATOR_ALPHA,
+        input_bound=lim,
+        inside=designs.REGULATOR_REGION.box[:, 1],
+        least_scale_from=x0,
+    )
     assert d.certified and 0 < d.scale
     assert np.all(np.einsum("ni,ij,nj->n", x0, d.lyapunov, x0) <= 1 + 1e-6)
     rng = np.random.default_rng(5)

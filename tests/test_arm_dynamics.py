@@ -13,6 +13,7 @@ torque = st.floats(-200, 200)
 @given(angle, angle, rate, rate, torque, torque)
 def test_state_space_form_reconstructs_forward_dynamics(q1, q2, dq1, dq2, t1, t2):
     from tspaper.arm import PAPER_PARAMS as p
+
     x, u = np.array([q1, q2, dq1, dq2]), np.array([t1, t2])
     A, B = d.state_matrices(x, p)
     f = d.forward_dynamics(x, u, p)
@@ -24,16 +25,21 @@ def test_state_space_form_reconstructs_forward_dynamics(q1, q2, dq1, dq2, t1, t2
 @given(angle, angle, rate, rate, torque, torque)
 def test_inverse_dynamics_inverts_forward_dynamics(q1, q2, dq1, dq2, t1, t2):
     from tspaper.arm import PAPER_PARAMS as p
+
     x, u = np.array([q1, q2, dq1, dq2]), np.array([t1, t2])
     ddq = d.forward_dynamics(x, u, p)[2:]
-    assert np.allclose(d.inverse_dynamics(x[:2], x[2:], ddq, p), u, rtol=1e-10, atol=1e-9)
+    assert np.allclose(
+        d.inverse_dynamics(x[:2], x[2:], ddq, p), u, rtol=1e-10, atol=1e-9
+    )
 
 
 def test_mass_matrix_is_positive_definite_over_q2(params):
     q = np.stack([np.zeros(2001), np.linspace(-np.pi, np.pi, 2001)], -1)
     eig = np.linalg.eigvalsh(d.mass_matrix(q, params))
     assert eig.min() > 0.1
-    assert np.allclose(d.mass_matrix(q, params), np.swapaxes(d.mass_matrix(q, params), -1, -2))
+    assert np.allclose(
+        d.mass_matrix(q, params), np.swapaxes(d.mass_matrix(q, params), -1, -2)
+    )
 
 
 def test_functions_broadcast_over_leading_axes(params, rng):
@@ -75,8 +81,14 @@ def test_viscous_friction_dissipates_energy(params):
 def test_gravity_torque_is_the_gradient_of_potential_energy(params, rng):
     q = rng.uniform(-3, 3, 2)
     h = 1e-6
-    grad = [(d.energy(np.r_[q + h * e, 0, 0], params) - d.energy(np.r_[q - h * e, 0, 0], params)) / (2 * h)
-            for e in np.eye(2)]
+    grad = [
+        (
+            d.energy(np.r_[q + h * e, 0, 0], params)
+            - d.energy(np.r_[q - h * e, 0, 0], params)
+        )
+        / (2 * h)
+        for e in np.eye(2)
+    ]
     assert np.allclose(grad, d.gravity_torque(q, params), rtol=1e-7)
 
 
@@ -90,10 +102,15 @@ def test_scalar_fast_path_equals_vectorised_path(params, rng):
 def test_single_state_fast_paths_equal_batch_paths(params, rng):
     x = rng.uniform(-3, 3, (30, 4))
     ddq = rng.uniform(-5, 5, (30, 2))
-    for fn, args in ((d.premise_variables, (x,)), (d.gravity_torque, (x[:, :2],)),
-                     (d.inverse_dynamics, (x[:, :2], x[:, 2:], ddq))):
+    for fn, args in (
+        (d.premise_variables, (x,)),
+        (d.gravity_torque, (x[:, :2],)),
+        (d.inverse_dynamics, (x[:, :2], x[:, 2:], ddq)),
+    ):
         batch = fn(*args, params)
         single = np.array([fn(*(a[i] for a in args), params) for i in range(30)])
         assert np.allclose(batch, single, rtol=1e-13, atol=1e-12), fn.__name__
-    assert np.allclose(d.premise_variables([0.0, 0.0, 1.0, 1.0], params),
-                       d.premise_variables(np.zeros((1, 4)) + [0, 0, 1, 1], params)[0])
+    assert np.allclose(
+        d.premise_variables([0.0, 0.0, 1.0, 1.0], params),
+        d.premise_variables(np.zeros((1, 4)) + [0, 0, 1, 1], params)[0],
+    )

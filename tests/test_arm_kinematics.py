@@ -23,6 +23,11 @@ def test_out_of_reach_raises():
 def test_jacobian_matches_finite_differences():
     q = np.array([0.4, -1.1])
     h = 1e-7
-    fd = np.stack([(k.tip_position(q + h * e, P) - k.tip_position(q - h * e, P)) / (2 * h)
-                   for e in np.eye(2)], -1)
+    fd = np.stack(
+        [
+            (k.tip_position(q + h * e, P) - k.tip_position(q - h * e, P)) / (2 * h)
+            for e in np.eye(2)
+        ],
+        -1,
+    )
     assert np.allclose(k.tip_jacobian(q, P), fd, atol=1e-7)

@@ -61,8 +61,11 @@ def test_state_outside_region_raises(full):
 
 
 def test_premise_outside_bounds_raises_even_without_region(bounds):
-    m = sector_model(lambda x: d.premise_variables(x, P), bounds,
-                     lambda z: d.state_matrices_from_premises(z, P))
+    m = sector_model(
+        lambda x: d.premise_variables(x, P),
+        bounds,
+        lambda z: d.state_matrices_from_premises(z, P),
+    )
     with pytest.raises(OutsideRegionError, match="z3"):
         m.memberships([0.0, 1.0, 40.0, 0.0])
 
@@ -122,13 +125,16 @@ def test_trapezoid_vertices_have_positive_definite_input_blocks(trapezoid):
 
 
 def test_trapezoid_model_is_exact_in_b_and_covered_in_a(trapezoid):
-    x = np.concatenate([CERTIFIED_REGION.sample(5000, seed=6), CERTIFIED_REGION.corners()])
+    x = np.concatenate(
+        [CERTIFIED_REGION.sample(5000, seed=6), CERTIFIED_REGION.corners()]
+    )
     assert np.abs(trapezoid.blend(x)[1] - d.state_matrices(x, P)[1]).max() < 1e-12
     assert coverage(trapezoid, x).covered.all()
 
 
 def test_trapezoid_needs_the_full_q2_range():
     from tspaper.ts import Region
+
     with pytest.raises(ValueError, match="q2"):
         models.trapezoid_model(P, Region.symmetric([np.pi, 1.0, 3.0, 3.0]))
 

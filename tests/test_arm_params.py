@@ -20,11 +20,23 @@ def test_lumped_coefficients_match_their_definitions():
     assert math.isclose(p.a5, 9 * 0.25 * 9.81)
 
 
-@pytest.mark.parametrize("name, value", [
-    ("m1", 0.0), ("m2", -1.0), ("L1", 0.0), ("L2", -0.5),
-    ("r1", 0.0), ("r1", 0.6), ("r2", -0.1), ("I1", -0.01), ("k2", -1.0),
-    ("g", float("nan")), ("m1", float("inf")), ("I2", "heavy"),
-])
+@pytest.mark.parametrize(
+    "name, value",
+    [
+        ("m1", 0.0),
+        ("m2", -1.0),
+        ("L1", 0.0),
+        ("L2", -0.5),
+        ("r1", 0.0),
+        ("r1", 0.6),
+        ("r2", -0.1),
+        ("I1", -0.01),
+        ("k2", -1.0),
+        ("g", float("nan")),
+        ("m1", float("inf")),
+        ("I2", "heavy"),
+    ],
+)
 def test_invalid_parameter_raises_value_error_naming_it(name, value):
     with pytest.raises(ValueError, match=name):
         PAPER_PARAMS.replace(**{name: value})
@@ -42,4 +54,3 @@ def test_params_are_frozen():
 def test_mass_matrix_determinant_bound_is_positive_without_inertia():
     p = RobotParams(m1=1, m2=1, L1=1, L2=1, r1=0.5, r2=0.5, I1=0, I2=0)
     assert p.min_det_mass_matrix > 0
-

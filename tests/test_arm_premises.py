@@ -18,8 +18,9 @@ def test_region_box_has_the_paper_limits():
 
 
 def test_analytic_bounds_agree_with_global_search(bounds):
-    search = search_bounds(lambda x: d.premise_variables(x, P), PAPER_REGION.box,
-                           grid=21, starts=3)
+    search = search_bounds(
+        lambda x: d.premise_variables(x, P), PAPER_REGION.box, grid=21, starts=3
+    )
     scale = np.abs(bounds).max(1, keepdims=True)
     # Both are converged optimisations of the same smooth functions.
     assert np.allclose(search, bounds, atol=1e-7 * scale)
@@ -45,7 +46,9 @@ def test_sinc_range_matches_dense_sampling():
         x = np.linspace(lo, hi, 200001)
         v = np.sinc(x / np.pi)
         got = sinc_range(lo, hi)
-        assert np.isclose(got[0], v.min(), atol=1e-9) and np.isclose(got[1], v.max(), atol=1e-9)
+        assert np.isclose(got[0], v.min(), atol=1e-9) and np.isclose(
+            got[1], v.max(), atol=1e-9
+        )
 
 
 def test_premise_index_is_by_name():

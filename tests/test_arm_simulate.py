@@ -55,8 +55,12 @@ def test_without_friction_computed_torque_tracks_almost_exactly():
 
 
 def test_compare_runs_every_factory_on_the_same_reference():
-    runs = simulate.compare({"a": lambda: controllers.ComputedTorque(P),
-                             "b": lambda: controllers.ComputedTorque(P, omega=20.0)})
+    runs = simulate.compare(
+        {
+            "a": lambda: controllers.ComputedTorque(P),
+            "b": lambda: controllers.ComputedTorque(P, omega=20.0),
+        }
+    )
     assert set(runs) == {"a", "b"}
     assert np.array_equal(runs["a"].x_d, runs["b"].x_d)
 
@@ -72,5 +76,6 @@ def test_regulate_integrates_a_continuous_feedback_to_rest():
 
     def control(x):
         return dynamics.gravity_torque(x[:2], P) - 200 * x[:2] - 50 * x[2:]
+
     r = simulate.regulate(control, [0.3, -0.2, 0.0, 0.0], 5.0, P)
     assert np.abs(r.x[-1]).max() < 1e-3 and r.u.shape == (len(r.t), 2)

@@ -49,8 +49,12 @@ def test_numeric_forward_dynamics_equals_symbolic_derivation(params, rng):
     fn = sp.lambdify(args, f, "numpy")
     for _ in range(200):
         x, u = rng.uniform(-4, 4, 4), rng.uniform(-50, 50, 2)
-        expected = np.asarray(fn(*x, *u, *[getattr(params, n) for n in names]), float).ravel()
-        assert np.allclose(d.forward_dynamics(x, u, params), expected, rtol=1e-12, atol=1e-10)
+        expected = np.asarray(
+            fn(*x, *u, *[getattr(params, n) for n in names]), float
+        ).ravel()
+        assert np.allclose(
+            d.forward_dynamics(x, u, params), expected, rtol=1e-12, atol=1e-10
+        )
 
 
 def test_potential_has_its_minimum_hanging_down():

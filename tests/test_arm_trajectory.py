@@ -19,7 +19,7 @@ def test_reference_is_continuous_and_consistent():
     assert np.allclose(np.gradient(ref.q, dt, axis=0), ref.dq, atol=1e-5)
     assert np.allclose(np.gradient(ref.dq, dt, axis=0), ref.ddq, atol=1e-3)
     assert np.allclose(kinematics.tip_position(ref.q, P), ref.p, atol=1e-12)
-    assert np.abs(np.diff(ref.ddq, axis=0)).max() < 1e-2   # no jumps in acceleration
+    assert np.abs(np.diff(ref.ddq, axis=0)).max() < 1e-2  # no jumps in acceleration
 
 
 def test_path_is_l_shaped_inside_the_papers_window():

@@ -14,7 +14,6 @@ import http.server
 import os
 import shutil
 import threading
-from pathlib import Path
 from urllib.parse import urljoin, urlparse
 
 import pytest
@@ -24,8 +23,15 @@ from .book_build import ROOT, chapters
 pytestmark = [pytest.mark.notebooks, pytest.mark.xdist_group("book")]
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-         "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+FLAGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
 
 VISIBLE_TEXT = """() => {
   const main = document.querySelector('main') || document.body;
@@ -60,7 +66,9 @@ def site(built_book):
     _need_browser()
     assert built_book.returncode == 0, built_book.log[-3000:]
     server = http.server.ThreadingHTTPServer(
-        ("127.0.0.1", 0), functools.partial(_QuietHandler, directory=str(built_book.html)))
+        ("127.0.0.1", 0),
+        functools.partial(_QuietHandler, directory=str(built_book.html)),
+    )
     thread = threading.Thread(target=server.serve_forever, daemon=True)
     thread.start()
     from playwright.sync_api import sync_playwright
@@ -77,22 +85,30 @@ def test_page_renders_cleanly_in_chromium(site, chapter):
     browser, base, html = site
     page = browser.new_page(viewport={"width": 1300, "height": 900})
     page.goto(urljoin(base, f"{chapter}.html"), wait_until="load")
-    page.evaluate("async () => { if (window.MathJax && MathJax.startup) "
-                  "{ await MathJax.startup.promise; } }")
+    page.evaluate(
+        "async () => { if (window.MathJax && MathJax.startup) "
+        "{ await MathJax.startup.promise; } }"
+    )
     page.wait_for_timeout(300)
     text = page.evaluate(VISIBLE_TEXT)
     raw = [m for m in ("$$", "\\begin", "\\(", "\\[", "\\frac") if m in text]
     assert not raw, f"untypeset TeX on {chapter}: {raw}"
     source = (ROOT / "book" / f"{chapter}.md").read_text()
     if "$" in source:
-        assert page.locator("mjx-container").count() > 0, f"no MathJax output on {chapter}"
-    broken = page.evaluate("() => Array.from(document.images)"
-                           ".filter(i => !(i.complete && i.naturalWidth > 0)).map(i => i.src)")
+        assert page.locator("mjx-container").count() > 0, (
+            f"no MathJax output on {chapter}"
+        )
+    broken = page.evaluate(
+        "() => Array.from(document.images)"
+        ".filter(i => !(i.complete && i.naturalWidth > 0)).map(i => i.src)"
+    )
     assert not broken, f"images not loaded on {chapter}: {broken[:3]}"
     assert page.locator(".output.traceback, .output.error, .output.stderr").count() == 0
     assert "Traceback (most recent call last)" not in text
-    hrefs = page.evaluate("() => Array.from(document.querySelectorAll('a[href]'))"
-                          ".map(a => a.getAttribute('href'))")
+    hrefs = page.evaluate(
+        "() => Array.from(document.querySelectorAll('a[href]'))"
+        ".map(a => a.getAttribute('href'))"
+    )
     missing = []
     for href in hrefs:
         url = urlparse(urljoin(f"{base}{chapter}.html", href))
@@ -113,7 +129,7 @@ def test_page_renders_cleanly_in_chromium(site, chapter):
 
 def _rgb(hex_colour: str) -> str:
     h = hex_colour.lstrip("#")
-    return "rgb({}, {}, {})".format(*(int(h[i:i + 2], 16) for i in (0, 2, 4)))
+    return "rgb({}, {}, {})".format(*(int(h[i : i + 2], 16) for i in (0, 2, 4)))
 
 
 def test_scorecard_fits_the_column_and_colours_every_verdict(site):
@@ -127,7 +143,9 @@ def test_scorecard_fits_the_column_and_colours_every_verdict(site):
       const col = document.querySelector('main article') || document.querySelector('main');
       return [t.getBoundingClientRect().width, col.getBoundingClientRect().width];
     }""")
-    assert widths[0] <= widths[1] + 1, f"scorecard {widths[0]} px wider than column {widths[1]} px"
+    assert widths[0] <= widths[1] + 1, (
+        f"scorecard {widths[0]} px wider than column {widths[1]} px"
+    )
     chips = page.evaluate("""() => Array.from(document.querySelectorAll('table.scorecard .sc-chip'))
       .map(c => [c.textContent, getComputedStyle(c).backgroundColor])""")
     rows = page.locator("table.scorecard tbody tr").count()

@@ -6,8 +6,9 @@ import sys
 
 
 def _run(code: str) -> str:
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True)
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    )
     return out.stdout.strip()
 
 
@@ -15,8 +16,10 @@ def test_import_does_no_symbolic_or_solver_work():
     # sympy, cvxpy and matplotlib are imported on demand only (by symbolic,
     # by building an LMI problem, by plotting), so importing the numeric
     # core stays cheap.
-    code = ("import sys, tspaper, tspaper.ts, tspaper.arm.dynamics, tspaper.arm.models; "
-            "print(sorted(m for m in ('sympy', 'cvxpy', 'matplotlib') if m in sys.modules))")
+    code = (
+        "import sys, tspaper, tspaper.ts, tspaper.arm.dynamics, tspaper.arm.models; "
+        "print(sorted(m for m in ('sympy', 'cvxpy', 'matplotlib') if m in sys.modules))"
+    )
     assert _run(code) == "[]"
 
 

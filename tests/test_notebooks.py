@@ -9,7 +9,6 @@ the fast suite alone.
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import pytest
 import yaml
@@ -31,8 +30,11 @@ KERNEL_NOTICE = "Kernel is running over TCP without encryption"
 
 def test_book_builds_without_warnings(built_book):
     assert built_book.returncode == 0, built_book.log[-6000:]
-    warnings = [line for line in built_book.log.splitlines()
-                if "WARNING" in line and KERNEL_NOTICE not in line]
+    warnings = [
+        line
+        for line in built_book.log.splitlines()
+        if "WARNING" in line and KERNEL_NOTICE not in line
+    ]
     assert not warnings, "\n".join(warnings[:20])
 
 
@@ -41,10 +43,14 @@ def test_chapter_was_executed_without_error(built_book, chapter):
     source = (BOOK / f"{chapter}.md").read_text()
     if "code-cell" not in source:
         pytest.skip(f"{chapter} has no code cells: nothing to execute")
-    nb = json.loads((built_book.html.parent / "jupyter_execute" / f"{chapter}.ipynb").read_text())
+    nb = json.loads(
+        (built_book.html.parent / "jupyter_execute" / f"{chapter}.ipynb").read_text()
+    )
     code = [c for c in nb["cells"] if c["cell_type"] == "code"]
     assert code, f"{chapter}: no code cells in the executed notebook"
-    errors = [o for c in code for o in c.get("outputs", []) if o.get("output_type") == "error"]
+    errors = [
+        o for c in code for o in c.get("outputs", []) if o.get("output_type") == "error"
+    ]
     assert not errors
     assert all(c.get("execution_count") for c in code), f"{chapter}: a cell did not run"
 

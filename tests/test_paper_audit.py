@@ -11,8 +11,7 @@ from tspaper.arm import dynamics as d
 from tspaper.arm.designs import tracking_design
 from tspaper.arm.premises import PAPER_REGION, premise_bounds
 from tspaper.paper import audit
-from tspaper.ts import coverage
-from tspaper.ts import lmi
+from tspaper.ts import coverage, lmi
 
 pytestmark = pytest.mark.filterwarnings("ignore:Solution may be inaccurate:UserWarning")
 
@@ -24,7 +23,10 @@ def bounds():
 
 @pytest.fixture(scope="module")
 def paper8(bounds):
-    return {u: audit.paper_reduced_model(P, PAPER_REGION, u, bounds) for u in ("paper", "rigorous")}
+    return {
+        u: audit.paper_reduced_model(P, PAPER_REGION, u, bounds)
+        for u in ("paper", "rigorous")
+    }
 
 
 def test_shapes_and_table2_order(paper8):
@@ -32,10 +34,10 @@ def test_shapes_and_table2_order(paper8):
     assert m.A.shape == (8, 4, 4) and m.B.shape == (8, 4, 2)
     assert m.uncertainty.H.shape == (4, 2) and m.uncertainty.W.shape == (2, 4)
     lo, hi = m.bounds[:, 0], m.bounds[:, 1]
-    assert np.allclose(m.vertex_premises[0], lo)       # A1: min, min, min
+    assert np.allclose(m.vertex_premises[0], lo)  # A1: min, min, min
     assert np.allclose(m.vertex_premises[1], [lo[0], lo[1], hi[2]])
     assert np.allclose(m.vertex_premises[4], [hi[0], lo[1], lo[2]])
-    assert np.allclose(m.vertex_premises[7], hi)       # A8: max, max, max
+    assert np.allclose(m.vertex_premises[7], hi)  # A8: max, max, max
 
 
 def test_both_forms_share_the_vertices(paper8):
@@ -89,8 +91,9 @@ def test_vertex_input_blocks_of_the_paper_box_have_a_singular_combination(paper8
 
 def test_printed_gains_violate_the_lmis_on_our_model(paper8):
     m = paper8["paper"]
-    res = lmi.best_margin(m.vertices(), paper.P_PRINTED, paper.F_PRINTED, 0.0,
-                          uncertainty=m.uncertainty)
+    res = lmi.best_margin(
+        m.vertices(), paper.P_PRINTED, paper.F_PRINTED, 0.0, uncertainty=m.uncertainty
+    )
     assert res.worst > 0 and res.violated
     assert np.all(np.linalg.eigvalsh(paper.P_PRINTED) > 0)
 
@@ -161,11 +164,14 @@ def test_symmetric_input_form_is_exact_on_every_state():
     B_true = d.state_matrices(xs, P)[1]
     np.testing.assert_allclose(B_alt, B_true, atol=1e-9)
     # ... yet its vertices differ from the printed form's.
-    assert not np.allclose(np.array([b for _, b in alt]), np.array([b for _, b in m.vertices()]))
+    assert not np.allclose(
+        np.array([b for _, b in alt]), np.array([b for _, b in m.vertices()])
+    )
 
 
 def test_printed_theorem1_accepts_a_stable_system_and_rejects_an_unstable_one():
     from tspaper.ts.uncertainty import NormBounded
+
     none = NormBounded(np.zeros((2, 1)), np.zeros((1, 2)))
     stable = [(np.array([[-1.0, 0.0], [0.0, -2.0]]), np.zeros((2, 1)))]
     unstable = [(np.array([[1.0, 0.0], [0.0, -2.0]]), np.zeros((2, 1)))]

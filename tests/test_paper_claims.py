@@ -14,8 +14,11 @@ import pytest
 
 from tspaper.paper import claims
 
-pytestmark = [pytest.mark.filterwarnings("ignore:Solution may be inaccurate:UserWarning"),
-              pytest.mark.xdist_group("claims"), pytest.mark.slow]  # compute() once, on one worker
+pytestmark = [
+    pytest.mark.filterwarnings("ignore:Solution may be inaccurate:UserWarning"),
+    pytest.mark.xdist_group("claims"),
+    pytest.mark.slow,
+]  # compute() once, on one worker
 
 EXPECTED = Path(__file__).with_name("expected.json")
 
@@ -36,9 +39,14 @@ EXPECTED = Path(__file__).with_name("expected.json")
 #   factor two above that spread and is still far below every difference a
 #   verdict rests on (the T-S and PID rows differ by factors 10 to 50).
 # - certified_alpha is a constant of the design.
-TOLERANCES = {"table1": 1e-8, "table4": [[1e-2] * 4, [1e-8] * 4],
-              "tracking_gain_norm": 1e-3, "certified_gain_norm": 1e-3,
-              "certified_alpha": 0.0, "fair_tracking_error": 2e-2}
+TOLERANCES = {
+    "table1": 1e-8,
+    "table4": [[1e-2] * 4, [1e-8] * 4],
+    "tracking_gain_norm": 1e-3,
+    "certified_gain_norm": 1e-3,
+    "certified_alpha": 0.0,
+    "fair_tracking_error": 2e-2,
+}
 
 
 @pytest.fixture(scope="module")
@@ -58,7 +66,9 @@ def _key_results(computed):
         "certified_alpha": cert.alpha,
         "certified_gain_norm": cert.gain_norm,
         "tracking_gain_norm": track.gain_norm,
-        "fair_tracking_error": [computed.fair.error(n) for n in sorted(computed.fair.runs)],
+        "fair_tracking_error": [
+            computed.fair.error(n) for n in sorted(computed.fair.runs)
+        ],
         "verdicts": {r.id: r.verdict for r in claims.scorecard(computed)},
     }
 
@@ -100,8 +110,11 @@ def test_key_results_match_the_stored_expected_values(computed):
     for key, want in expected.items():
         got = fresh[key]
         if key == "verdicts":
-            problems += [f"verdict {k}: expected {v!r}, got {got.get(k)!r}"
-                         for k, v in want.items() if got.get(k) != v]
+            problems += [
+                f"verdict {k}: expected {v!r}, got {got.get(k)!r}"
+                for k, v in want.items()
+                if got.get(k) != v
+            ]
             continue
         a, b = np.asarray(got, float), np.asarray(want, float)
         # Relative to each value, but no finer than 1e-9 of the largest
@@ -109,9 +122,11 @@ def test_key_results_match_the_stored_expected_values(computed):
         rel = np.abs(a - b) / np.maximum(np.abs(b), 1e-9 * np.abs(b).max())
         tol = np.asarray(TOLERANCES[key], float)
         if a.shape != b.shape or np.any(rel > tol):
-            problems.append(f"{key}: expected {want}, got {got} "
-                            f"(largest relative change {rel.max():.3g}, "
-                            f"tolerance {TOLERANCES[key]})")
+            problems.append(
+                f"{key}: expected {want}, got {got} "
+                f"(largest relative change {rel.max():.3g}, "
+                f"tolerance {TOLERANCES[key]})"
+            )
     assert not problems, "\n".join(problems)
 
 
@@ -124,6 +139,8 @@ def test_reproduce_command_writes_results_and_figures(tmp_path):
     assert all((tmp_path / f).stat().st_size > 10_000 for f in results["figures"])
     fair, mc = results["fair_comparison"], results["monte_carlo"]
     assert set(fair["families"]) == set(mc["1 kHz, saturated"])
-    assert all(len(f["frontier"]["knob"]) == len(f["frontier"]["tracking_error"])
-               for f in fair["families"].values())
+    assert all(
+        len(f["frontier"]["knob"]) == len(f["frontier"]["tracking_error"])
+        for f in fair["families"].values()
+    )
     assert {s["runs"] for per in mc.values() for s in per.values()} == {1000}

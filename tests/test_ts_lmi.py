@@ -23,7 +23,9 @@ def test_design_remembers_its_vertices_and_options():
     d = lmi.design_pdc(TWO, 0.5, relaxation="tuan")
     assert d.rules == 2 and d.relaxation == "tuan" and d.time == "continuous"
     assert np.array_equal(d.A, np.array([a for a, _ in TWO]))
-    assert np.allclose(d.F, np.linalg.solve(d.X, d.M.transpose(0, 2, 1)).transpose(0, 2, 1))
+    assert np.allclose(
+        d.F, np.linalg.solve(d.X, d.M.transpose(0, 2, 1)).transpose(0, 2, 1)
+    )
     assert np.allclose(d.lyapunov, np.linalg.inv(d.X))
 
 
@@ -47,7 +49,9 @@ def test_tuan_relaxation_accepts_what_wtg_accepts():
     # Tuan's blocks are WTG's plus a positive multiple of Υ_ii ≺ 0, so a WTG
     # solution satisfies them; the check is on the same numbers.
     d = lmi.design_pdc(TWO, 0.5, relaxation="wtg")
-    assert lmi.verify(replace(d, relaxation="tuan"), margin=lmi.MARGIN * lmi.EPS).certified
+    assert lmi.verify(
+        replace(d, relaxation="tuan"), margin=lmi.MARGIN * lmi.EPS
+    ).certified
 
 
 def test_negative_alpha_is_rejected():
@@ -79,6 +83,7 @@ def no_solve(monkeypatch):
 
     def refuse(self, *args, **kwargs):
         raise AssertionError("a solve was attempted on invalid input")
+
     monkeypatch.setattr(cp.Problem, "solve", refuse)
 
 
@@ -119,8 +124,10 @@ def test_unknown_relaxation_lists_the_registered_ones(no_solve):
     assert all(name in str(err.value) for name in lmi.RELAXATIONS)
 
 
-@pytest.mark.parametrize("option, value", [("time", "sampled"), ("objective", "volume"),
-                                           ("multiplier", "full")])
+@pytest.mark.parametrize(
+    "option, value",
+    [("time", "sampled"), ("objective", "volume"), ("multiplier", "full")],
+)
 def test_unknown_options_are_rejected_by_name(no_solve, option, value):
     with pytest.raises(ValueError, match=option):
         lmi.design_pdc([UNSTABLE], **{option: value})
@@ -146,10 +153,14 @@ def test_solver_error_is_a_numerical_failure_not_infeasible(monkeypatch):
 
     def crash(*args, **kwargs):
         raise cp.error.SolverError("simulated crash")
+
     monkeypatch.setattr(prob.problem, "solve", crash)
-    out = prob.try_solve(0.5)                       # no diagnosis: solver error only
+    out = prob.try_solve(0.5)  # no diagnosis: solver error only
     assert out.status == "numerical failure"
-    assert isinstance(out.error, lmi.LMINumericalError) and "solver_error" in out.error.status
+    assert (
+        isinstance(out.error, lmi.LMINumericalError)
+        and "solver_error" in out.error.status
+    )
 
 
 def test_solver_error_stays_a_numerical_failure_when_phase_one_fails_too(monkeypatch):
@@ -159,6 +170,7 @@ def test_solver_error_stays_a_numerical_failure_when_phase_one_fails_too(monkeyp
 
     def crash(self, *args, **kwargs):
         raise cp.error.SolverError("simulated crash")
+
     monkeypatch.setattr(cp.Problem, "solve", crash)  # the phase-one problem crashes too
     out = prob.try_solve(0.5, diagnose=True)
     assert out.status == "numerical failure"
@@ -170,14 +182,16 @@ def test_a_point_failing_the_recheck_is_not_reported_as_certified(monkeypatch):
     # (simulated by a re-check that always fails); phase one shows the
     # problem is feasible, so the outcome is a numerical failure: neither a
     # design nor "infeasible".
+    import importlib
     from dataclasses import replace as dc_replace
 
-    import importlib
-
-    verify_module = importlib.import_module("tspaper.ts.lmi.verify")   # not the function
+    verify_module = importlib.import_module("tspaper.ts.lmi.verify")  # not the function
     real = verify_module.verify
-    monkeypatch.setattr(verify_module, "verify",
-                        lambda d, margin=1e-6: dc_replace(real(d, margin), certified=False))
+    monkeypatch.setattr(
+        verify_module,
+        "verify",
+        lambda d, margin=1e-6: dc_replace(real(d, margin), certified=False),
+    )
     out = lmi.PDCProblem([UNSTABLE]).try_solve(0.5, diagnose=True)
     assert out.status == "numerical failure" and "re-check" in str(out.error)
 
@@ -201,9 +215,11 @@ def test_decay_rate_of_the_pendulum_is_unbounded_without_an_input_bound():
     assert err.value.alpha_max == 50.0 and err.value.design.report.certified
 
 
-@pytest.mark.parametrize("bound", [lmi.GainBound(5000.0),
-                                   lmi.InputBound(5000.0, x0=[[0.5, 0.0]])],
-                         ids=["gain", "input"])
+@pytest.mark.parametrize(
+    "bound",
+    [lmi.GainBound(5000.0), lmi.InputBound(5000.0, x0=[[0.5, 0.0]])],
+    ids=["gain", "input"],
+)
 def test_decay_rate_of_the_pendulum_is_finite_with_a_bound(bound):
     d, history = lmi.max_decay_rate(pendulum(), alpha_max=50.0, constraints=(bound,))
     assert 0 < d.alpha < 50.0 and d.report.certified

@@ -37,7 +37,9 @@ def test_disk_poles_hold_for_every_vertex_and_blended_loop(centre, radius):
     # The vertex loops A_i − B_i F_i in particular (the cross terms
     # A_i − B_i F_j, i ≠ j, are not closed loops of the PDC system and are
     # not constrained: only their sums with A_j − B_j F_i enter).
-    diag = np.array([np.linalg.eigvals(A - B @ F) for (A, B), F in zip(d.vertices, d.F)])
+    diag = np.array(
+        [np.linalg.eigvals(A - B @ F) for (A, B), F in zip(d.vertices, d.F)]
+    )
     assert np.all(np.abs(diag - centre) < radius)
 
 
@@ -49,7 +51,7 @@ def test_input_bound_holds_on_the_ellipsoid_that_contains_x0():
     # bounds each F_j on the ellipsoid.
     u = max(np.linalg.norm(x @ F.T, axis=1).max() for F in d.F)
     assert u <= mu * (1 + SLACK)
-    assert u > 0.5 * mu               # not vacuous: the bound is nearly active
+    assert u > 0.5 * mu  # not vacuous: the bound is nearly active
     assert np.all(_level(d.X, x0) <= 1 + SLACK)
 
 
@@ -57,8 +59,9 @@ def test_per_input_bounds_hold_component_by_component():
     B = np.array([[1.0, 0.0], [0.0, 1.0]])
     A = np.array([[0.5, 1.0], [0.0, 0.3]])
     mu = np.array([3.0, 5.0])
-    d = lmi.design_pdc([(A, B), (A.T, B)], 0.2,
-                       constraints=(lmi.InputBound(mu, x0=[[1.0, 1.0]]),))
+    d = lmi.design_pdc(
+        [(A, B), (A.T, B)], 0.2, constraints=(lmi.InputBound(mu, x0=[[1.0, 1.0]]),)
+    )
     x = _ellipsoid_boundary(d.X)
     for F in d.F:
         assert np.all(np.abs(x @ F.T).max(0) <= mu * (1 + SLACK))
@@ -66,11 +69,17 @@ def test_per_input_bounds_hold_component_by_component():
 
 def test_minimised_input_bound_is_reported_and_holds():
     x0 = [[0.5, 0.0]]
-    d = lmi.design_pdc(pendulum(), 0.5, constraints=(lmi.InputBound(None, x0=x0),),
-                       objective="input_bound")
+    d = lmi.design_pdc(
+        pendulum(),
+        0.5,
+        constraints=(lmi.InputBound(None, x0=x0),),
+        objective="input_bound",
+    )
     mu = d.input_bound
     x = _ellipsoid_boundary(d.X)
-    assert mu > 0 and max(np.linalg.norm(x @ F.T, axis=1).max() for F in d.F) <= mu * (1 + SLACK)
+    assert mu > 0 and max(np.linalg.norm(x @ F.T, axis=1).max() for F in d.F) <= mu * (
+        1 + SLACK
+    )
 
 
 def test_gain_bound_bounds_the_spectral_norm_of_every_gain():
@@ -81,8 +90,12 @@ def test_gain_bound_bounds_the_spectral_norm_of_every_gain():
 def test_contains_points_and_inside_box():
     pts = np.array([[0.5, 0.5], [-0.2, 1.0]])
     limits = np.array([1.0, 2.0])
-    d = lmi.design_pdc(pendulum(), 0.5, objective="ellipsoid",
-                       constraints=(lmi.ContainsPoints(pts), lmi.InsideBox(limits)))
+    d = lmi.design_pdc(
+        pendulum(),
+        0.5,
+        objective="ellipsoid",
+        constraints=(lmi.ContainsPoints(pts), lmi.InsideBox(limits)),
+    )
     assert np.all(_level(d.X, pts) <= 1 + SLACK)
     # The ellipsoid's extent along x_k is sqrt(X_kk).
     assert np.all(np.sqrt(np.diag(d.X)) <= limits * (1 + SLACK))
@@ -91,8 +104,12 @@ def test_contains_points_and_inside_box():
 def test_contains_box_contains_its_corners_and_invariant_level_fits_the_box():
     box = Region.symmetric([0.3, 0.5])
     outer = Region.symmetric([1.0, 2.0])
-    d = lmi.design_pdc(pendulum(), 0.5, objective="ellipsoid",
-                       constraints=(lmi.ContainsBox(box), lmi.InsideBox(outer)))
+    d = lmi.design_pdc(
+        pendulum(),
+        0.5,
+        objective="ellipsoid",
+        constraints=(lmi.ContainsBox(box), lmi.InsideBox(outer)),
+    )
     assert np.all(_level(d.X, box.corners()) <= 1 + SLACK)
     c = lmi.invariant_level(d, outer)
     x = _ellipsoid_boundary(d.X) * np.sqrt(c)
@@ -114,8 +131,11 @@ def test_conic_sector_bounds_the_damping_of_every_blended_loop():
 
 def test_output_bound_holds_on_the_ellipsoid():
     C = np.array([[1.0, 0.0]])
-    d = lmi.design_pdc(pendulum(), 0.5, constraints=(lmi.OutputBound(C, 0.2),
-                                                    lmi.ContainsPoints([[0.1, 0.0]])))
+    d = lmi.design_pdc(
+        pendulum(),
+        0.5,
+        constraints=(lmi.OutputBound(C, 0.2), lmi.ContainsPoints([[0.1, 0.0]])),
+    )
     x = _ellipsoid_boundary(d.X)
     assert np.abs(x @ C.T).max() <= 0.2 * (1 + SLACK)
 
@@ -123,12 +143,13 @@ def test_output_bound_holds_on_the_ellipsoid():
 # --------------------------------------------------------------------------
 # Sampled data: a fast continuous design fails, a discrete design does not
 # --------------------------------------------------------------------------
-PERIOD = 1e-3      # the arm's controller runs at 1 kHz
+PERIOD = 1e-3  # the arm's controller runs at 1 kHz
 
 
 @pytest.fixture(scope="module")
 def arm_certified():
     from tspaper.arm.designs import legacy_design
+
     return legacy_design()
 
 
@@ -143,7 +164,7 @@ def test_fast_continuous_design_is_unstable_when_sampled(arm_certified):
 
 def test_discrete_design_on_the_zoh_vertices_is_schur(arm_certified):
     Phi, Gam = lmi.zoh_vertices(arm_certified.A, arm_certified.B, PERIOD)
-    alpha = 1e-3          # per step: V(x+) <= exp(-2 alpha) V(x), i.e. 1/s at 1 kHz
+    alpha = 1e-3  # per step: V(x+) <= exp(-2 alpha) V(x), i.e. 1/s at 1 kHz
     d = lmi.design_pdc(list(zip(Phi, Gam)), alpha, time="discrete")
     assert d.time == "discrete" and d.report.certified
     # Independent answer: V(x+) <= e^{-2α} V(x) gives a spectral radius of

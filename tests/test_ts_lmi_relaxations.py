@@ -14,8 +14,10 @@ from tspaper.ts import lmi
 
 from .systems import FANG_A, FANG_B, TWO, fang_system, pendulum
 
-pytestmark = [pytest.mark.filterwarnings("ignore:Solution may be inaccurate:UserWarning"),
-              pytest.mark.xdist_group("fang-grid")]
+pytestmark = [
+    pytest.mark.filterwarnings("ignore:Solution may be inaccurate:UserWarning"),
+    pytest.mark.xdist_group("fang-grid"),
+]
 
 ORDER = ("wtg", "tuan", "kim-lee", "liu-zhang", "fang")
 STATUSES = ("certified", "infeasible", "numerical failure")
@@ -37,7 +39,9 @@ def _solve_grid(relaxation):
     import cvxpy as cp
 
     a, b = cp.Parameter(name="a"), cp.Parameter(name="b")
-    prob = lmi.PDCProblem(fang_system(a, b), relaxation=relaxation, objective="feasibility")
+    prob = lmi.PDCProblem(
+        fang_system(a, b), relaxation=relaxation, objective="feasibility"
+    )
     first = np.empty((len(FANG_A), len(FANG_B)), dtype=object)
     final = first.copy()
     designs = {}
@@ -68,7 +72,9 @@ def _counts(statuses):
 def test_fang_grid_outcomes_are_classified(grid, record_property):
     report = {}
     for name, (first, final, _) in grid.items():
-        assert set(first.ravel()) <= set(STATUSES) and set(final.ravel()) <= set(STATUSES)
+        assert set(first.ravel()) <= set(STATUSES) and set(final.ravel()) <= set(
+            STATUSES
+        )
         report[name] = {"first pass": _counts(first), "after diagnosis": _counts(final)}
         record_property(f"fang-grid {name}", report[name])
     print("\nFang et al. (2006) Example 1, 15 x 19 grid, alpha = 0:")
@@ -76,15 +82,19 @@ def test_fang_grid_outcomes_are_classified(grid, record_property):
         print(f"  {name:10s} {r}")
     # No numerical failure is left unexplained: each one is settled by the
     # phase-one problem (here, every one turns out infeasible).
-    unresolved = {n: r["after diagnosis"]["numerical failure"] for n, r in report.items()}
+    unresolved = {
+        n: r["after diagnosis"]["numerical failure"] for n, r in report.items()
+    }
     assert not any(unresolved.values()), unresolved
 
 
 @pytest.mark.parametrize("weaker, stronger", list(zip(ORDER, ORDER[1:])))
 def test_certified_points_are_nested(grid, weaker, stronger):
     w, s = grid[weaker][1], grid[stronger][1]
-    violations = [(FANG_A[i], FANG_B[j], s[i, j])
-                  for i, j in np.argwhere((w == "certified") & (s != "certified"))]
+    violations = [
+        (FANG_A[i], FANG_B[j], s[i, j])
+        for i, j in np.argwhere((w == "certified") & (s != "certified"))
+    ]
     assert not violations, f"certified by {weaker}, not by {stronger}: {violations}"
 
 
@@ -108,7 +118,9 @@ def test_every_certified_grid_point_re_verifies(grid):
 
 
 @pytest.mark.parametrize("relaxation", ORDER)
-@pytest.mark.parametrize("system, alpha", [(TWO, 0.5), (pendulum(), 0.5)], ids=["two", "pendulum"])
+@pytest.mark.parametrize(
+    "system, alpha", [(TWO, 0.5), (pendulum(), 0.5)], ids=["two", "pendulum"]
+)
 def test_designs_of_every_relaxation_re_verify(relaxation, system, alpha):
     d = lmi.design_pdc(system, alpha, relaxation=relaxation)
     check = lmi.simplex_check(d)
@@ -125,9 +137,14 @@ def test_decay_rates_certified_on_the_pendulum_are_nested(weaker, stronger):
     alphas = np.linspace(0.0, 4.0, 9)
     out = {}
     for name in (weaker, stronger):
-        prob = lmi.PDCProblem(pendulum(), relaxation=name, constraints=(lmi.GainBound(5000.0),))
+        prob = lmi.PDCProblem(
+            pendulum(), relaxation=name, constraints=(lmi.GainBound(5000.0),)
+        )
         out[name] = [prob.try_solve(a, diagnose=True).status for a in alphas]
     assert "certified" in out[weaker]
-    bad = [a for a, w, s in zip(alphas, out[weaker], out[stronger])
-           if w == "certified" and s != "certified"]
+    bad = [
+        a
+        for a, w, s in zip(alphas, out[weaker], out[stronger])
+        if w == "certified" and s != "certified"
+    ]
     assert not bad, (out[weaker], out[stronger])

@@ -13,7 +13,9 @@ REGION = Region.symmetric([1.0, 1.0])
 
 def premises(x):
     x = np.asarray(x, float)
-    return np.stack([np.sin(x[..., 0]) ** 2, np.cos(x[..., 0]) / 10, x[..., 0] * x[..., 1] / 4], -1)
+    return np.stack(
+        [np.sin(x[..., 0]) ** 2, np.cos(x[..., 0]) / 10, x[..., 0] * x[..., 1] / 4], -1
+    )
 
 
 def matrices(z, overlap=False):
@@ -33,11 +35,17 @@ BOUNDS = np.array([[0.0, np.sin(1) ** 2], [np.cos(1) / 10, 0.1], [-0.25, 0.25]])
 
 @pytest.fixture(scope="module")
 def reduced():
-    return reduce_premises(premises, BOUNDS, matrices, NAMES, kept=("z1",), region=REGION)
+    return reduce_premises(
+        premises, BOUNDS, matrices, NAMES, kept=("z1",), region=REGION
+    )
 
 
 def test_kept_and_frozen_premises_are_named(reduced):
-    assert reduced.rules == 2 and reduced.kept == ("z1",) and reduced.frozen == ("z2", "z3")
+    assert (
+        reduced.rules == 2
+        and reduced.kept == ("z1",)
+        and reduced.frozen == ("z2", "z3")
+    )
     assert reduced.all_names == NAMES and np.array_equal(reduced.full_bounds, BOUNDS)
     mid, rad = centre_radius(BOUNDS)
     assert np.allclose(reduced.midpoints, mid) and np.allclose(reduced.radii, rad)
@@ -60,8 +68,14 @@ def test_frozen_premise_uncertainty_covers_the_residual_exactly(reduced):
 
 
 def test_coverage_is_exact_when_channels_share_a_matrix_entry():
-    red = reduce_premises(premises, BOUNDS, lambda z: matrices(z, overlap=True), NAMES,
-                          kept=("z1",), region=REGION)
+    red = reduce_premises(
+        premises,
+        BOUNDS,
+        lambda z: matrices(z, overlap=True),
+        NAMES,
+        kept=("z1",),
+        region=REGION,
+    )
     assert coverage(red, REGION.sample(3000, seed=1)).covered.all()
 
 
@@ -85,7 +99,14 @@ def test_dependent_premises_are_substituted_not_frozen():
     # z3 = 2 z1 exactly: substituting it leaves only z2 frozen.
     prem = lambda x: np.stack([x[..., 0], np.cos(x[..., 0]) / 10, 2 * x[..., 0]], -1)  # noqa: E731
     bounds = np.array([[-1.0, 1.0], [np.cos(1) / 10, 0.1], [-2.0, 2.0]])
-    red = reduce_premises(prem, bounds, matrices, NAMES, kept=("z1",),
-                          dependent={"z3": {"z1": 2.0}}, region=REGION)
+    red = reduce_premises(
+        prem,
+        bounds,
+        matrices,
+        NAMES,
+        kept=("z1",),
+        dependent={"z3": {"z1": 2.0}},
+        region=REGION,
+    )
     assert red.frozen == ("z2",) and red.uncertainty.channels == 1
     assert coverage(red, REGION.sample(500, seed=3)).covered.all()

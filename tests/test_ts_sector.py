@@ -3,12 +3,19 @@
 import numpy as np
 import pytest
 
-from tspaper.ts import (OutsideRegionError, Region, affine_coefficients, grid_bounds,
-                        search_bounds, sector_model, vertex_properties)
+from tspaper.ts import (
+    OutsideRegionError,
+    Region,
+    affine_coefficients,
+    grid_bounds,
+    search_bounds,
+    sector_model,
+    vertex_properties,
+)
 
 
 def _pendulum_matrices(z, g_l=9.81):
-    """x = (θ, θ'), θ'' = −(g/l) sin θ + u = −(g/l) z θ + u, z = sin θ / θ."""
+    """X = (θ, θ'), θ'' = −(g/l) sin θ + u = −(g/l) z θ + u, z = sin θ / θ."""
     base = np.array([[[0, 1], [0, 0]], [[0, 0], [-g_l, 0]]], float)
     A = np.einsum("...k,kij->...ij", np.concatenate([np.ones_like(z), z], -1), base)
     return A, np.broadcast_to([[0.0], [1.0]], z.shape[:-1] + (2, 1))
@@ -16,8 +23,12 @@ def _pendulum_matrices(z, g_l=9.81):
 
 def _pendulum(region=Region.symmetric([np.pi, 5.0])):
     # sin θ / θ is 1 at θ = 0 and 0 at θ = ±π, its extremes on [−π, π].
-    return sector_model(premises=lambda x: np.sinc(np.asarray(x)[..., :1] / np.pi),
-                        bounds=[[0.0, 1.0]], matrices=_pendulum_matrices, region=region)
+    return sector_model(
+        premises=lambda x: np.sinc(np.asarray(x)[..., :1] / np.pi),
+        bounds=[[0.0, 1.0]],
+        matrices=_pendulum_matrices,
+        region=region,
+    )
 
 
 def test_pendulum_model_reproduces_the_nonlinear_vector_field():
@@ -51,16 +62,22 @@ def test_state_outside_region_raises():
 
 
 def test_premise_outside_bounds_raises_naming_it_even_without_region():
-    model = sector_model(lambda x: np.asarray(x)[..., :1], [[-1.0, 1.0]],
-                         lambda z: (z[..., None], np.ones(z.shape[:-1] + (1, 1))),
-                         names=("speed",))
+    model = sector_model(
+        lambda x: np.asarray(x)[..., :1],
+        [[-1.0, 1.0]],
+        lambda z: (z[..., None], np.ones(z.shape[:-1] + (1, 1))),
+        names=("speed",),
+    )
     with pytest.raises(OutsideRegionError, match="speed"):
         model.memberships([1.5])
 
 
 def test_degenerate_bounds_make_a_constant_premise():
-    m = sector_model(lambda x: np.asarray(x)[..., :1] * 0 + 2.0, [[2.0, 2.0]],
-                     lambda z: (z[..., None] * np.ones((1, 1)), np.ones(z.shape[:-1] + (1, 1))))
+    m = sector_model(
+        lambda x: np.asarray(x)[..., :1] * 0 + 2.0,
+        [[2.0, 2.0]],
+        lambda z: (z[..., None] * np.ones((1, 1)), np.ones(z.shape[:-1] + (1, 1))),
+    )
     h = m.memberships(np.array([[0.3], [5.0]]))
     assert np.allclose(h, 0.5)
     assert np.allclose(m.blend(np.array([0.3]))[0], 2.0)
@@ -68,25 +85,33 @@ def test_degenerate_bounds_make_a_constant_premise():
 
 def test_non_affine_matrices_are_rejected():
     with pytest.raises(ValueError, match="affine"):
-        sector_model(lambda x: x, [[0.0, 1.0]],
-                     lambda z: (z[..., None] ** 2, np.ones(z.shape[:-1] + (1, 1))))
+        sector_model(
+            lambda x: x,
+            [[0.0, 1.0]],
+            lambda z: (z[..., None] ** 2, np.ones(z.shape[:-1] + (1, 1))),
+        )
 
 
 def test_bilinear_matrices_are_accepted_and_interpolated_exactly():
     # A(z) = z1 z2 is affine in each premise: product memberships are exact.
     def mats(z):
         return (z[..., :1, None] * z[..., 1:, None], np.ones(z.shape[:-1] + (1, 1)))
+
     m = sector_model(lambda x: np.asarray(x), [[-1.0, 2.0], [0.5, 3.0]], mats)
     x = np.random.default_rng(3).uniform([-1, 0.5], [2, 3], (200, 2))
     assert np.allclose(m.blend(x)[0][:, 0, 0], x[:, 0] * x[:, 1], atol=1e-13)
 
 
 def test_affine_coefficients_recover_an_affine_map():
-    A0, dA = np.array([[1.0, 2.0], [3.0, 4.0]]), np.array([[[0, 1], [0, 0]], [[2, 0], [0, -1]]])
+    A0, dA = (
+        np.array([[1.0, 2.0], [3.0, 4.0]]),
+        np.array([[[0, 1], [0, 0]], [[2, 0], [0, -1]]]),
+    )
     B0, dB = np.array([[0.0], [1.0]]), np.array([[[1.0], [0]], [[0], [0]]])
 
     def mats(z):
         return (A0 + np.tensordot(z, dA, (-1, 0)), B0 + np.tensordot(z, dB, (-1, 0)))
+
     a0, da, b0, db = affine_coefficients(mats, 2)
     assert np.allclose(a0, A0) and np.allclose(da, dA) and np.allclose(b0, B0)
     assert np.allclose(db, dB)

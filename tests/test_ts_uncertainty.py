@@ -25,7 +25,7 @@ def test_mismatched_shapes_are_rejected():
 
 
 def test_frozen_premise_bound_splits_each_term_into_rank_one_channels():
-    E = np.diag([1.0, 2.0])          # rank two: two channels, both labelled "z"
+    E = np.diag([1.0, 2.0])  # rank two: two channels, both labelled "z"
     u = frozen_premise_uncertainty(E[None], [0.5], ["z"])
     assert u.channels == 2 and u.labels == ("z", "z")
     # δ = ±1 on every channel of a premise reproduces ±radius · ∂A/∂z.

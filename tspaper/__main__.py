@@ -39,13 +39,20 @@ class _Progress:
         width = 30
         filled = width * self.done // self.stages
         bar = "#" * filled + "-" * (width - filled)
-        print(f"\r[{bar}] {self.done}/{self.stages} {label:<34}", end="", file=sys.stderr,
-              flush=True)
+        print(
+            f"\r[{bar}] {self.done}/{self.stages} {label:<34}",
+            end="",
+            file=sys.stderr,
+            flush=True,
+        )
         self.done += 1
 
     def finish(self) -> None:
-        print(f"\r[{'#' * 30}] {self.stages}/{self.stages} done in "
-              f"{time.perf_counter() - self.t0:.1f} s{' ' * 20}", file=sys.stderr)
+        print(
+            f"\r[{'#' * 30}] {self.stages}/{self.stages} done in "
+            f"{time.perf_counter() - self.t0:.1f} s{' ' * 20}",
+            file=sys.stderr,
+        )
 
 
 def reproduce(out: Path) -> dict:
@@ -86,7 +93,10 @@ def reproduce(out: Path) -> dict:
     }
     (out / "results.json").write_text(json.dumps(results, indent=2))
     counts = Counter(r.verdict for r in rows)
-    print(f"{len(rows)} published items: " + ", ".join(f"{n} {v}" for v, n in counts.items()))
+    print(
+        f"{len(rows)} published items: "
+        + ", ".join(f"{n} {v}" for v, n in counts.items())
+    )
     for r in rows:
         print(f"  {r.verdict:28s} {r.item}")
     print(f"wrote {out / 'results.json'} and {len(files)} figures")
@@ -96,7 +106,9 @@ def reproduce(out: Path) -> dict:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m tspaper")
     sub = parser.add_subparsers(dest="command", required=True)
-    rep = sub.add_parser("reproduce", help="recompute every table and figure of the scorecard")
+    rep = sub.add_parser(
+        "reproduce", help="recompute every table and figure of the scorecard"
+    )
     rep.add_argument("--out", type=Path, required=True, help="output directory")
     args = parser.parse_args(argv)
     if args.command == "reproduce":

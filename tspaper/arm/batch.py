@@ -13,8 +13,8 @@ vectorised twin, :func:`stribeck_batch`, tested against the scalar one.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -47,9 +47,12 @@ class ArmBatch:
     v_stick: NDArray
 
     @classmethod
-    def of(cls, params: RobotParams | Sequence[RobotParams],
-           friction: Stribeck | Sequence[Stribeck] = DEFAULT_FRICTION,
-           size: int | None = None) -> "ArmBatch":
+    def of(
+        cls,
+        params: RobotParams | Sequence[RobotParams],
+        friction: Stribeck | Sequence[Stribeck] = DEFAULT_FRICTION,
+        size: int | None = None,
+    ) -> ArmBatch:
         """A batch from parameter sets and frictions (either may be a single one).
 
         ``size`` repeats a single arm ``size`` times (to sweep controller gains
@@ -68,12 +71,22 @@ class ArmBatch:
         if len(fs) == 1:
             fs = fs * n
         if not n or len(ps) != n or len(fs) != n:
-            raise ValueError(f"need equally many parameter sets and frictions, got "
-                             f"{len(ps)} and {len(fs)}")
+            raise ValueError(
+                f"need equally many parameter sets and frictions, got "
+                f"{len(ps)} and {len(fs)}"
+            )
         col = lambda seq, name: np.array([getattr(v, name) for v in seq], float)
         coeffs = tuple(np.array(c) for c in zip(*(p.coefficients for p in ps)))
-        return cls(tuple(ps), coeffs, col(ps, "k1"), col(ps, "k2"), col(fs, "tau_s"),
-                   col(fs, "tau_c"), col(fs, "v_s"), col(fs, "v_stick"))
+        return cls(
+            tuple(ps),
+            coeffs,
+            col(ps, "k1"),
+            col(ps, "k2"),
+            col(fs, "tau_s"),
+            col(fs, "tau_c"),
+            col(fs, "v_s"),
+            col(fs, "v_stick"),
+        )
 
     @property
     def size(self) -> int:
@@ -85,7 +98,7 @@ def stribeck_batch(dq1, dq2, net1, net2, i11, i12, i22, arms: ArmBatch):
     ts, tc, vs, band = arms.tau_s, arms.tau_c, arms.v_s, arms.v_stick
 
     def slip(v):
-        mag = tc + (ts - tc) * np.exp(-(v / vs) ** 2)
+        mag = tc + (ts - tc) * np.exp(-((v / vs) ** 2))
         return np.where(v == 0.0, 0.0, np.copysign(mag, v))
 
     stuck1, stuck2 = np.abs(dq1) <= band, np.abs(dq2) <= band
@@ -93,10 +106,14 @@ def stribeck_batch(dq1, dq2, net1, net2, i11, i12, i22, arms: ArmBatch):
     tf2 = np.where(stuck2, 0.0, slip(dq2))
     if not (stuck1.any() or stuck2.any()):
         return tf1, tf2, stuck1, stuck2
-    for _ in range(3):          # the same sweeps as the scalar loop; repeats are idempotent
+    for _ in range(3):  # the same sweeps as the scalar loop; repeats are idempotent
         both = stuck1 & stuck2
-        new1 = np.where(both, net1, np.where(stuck1, net1 + i12 / i11 * (net2 - tf2), tf1))
-        new2 = np.where(both, net2, np.where(stuck2, net2 + i12 / i22 * (net1 - tf1), tf2))
+        new1 = np.where(
+            both, net1, np.where(stuck1, net1 + i12 / i11 * (net2 - tf2), tf1)
+        )
+        new2 = np.where(
+            both, net2, np.where(stuck2, net2 + i12 / i22 * (net1 - tf1), tf2)
+        )
         tf1, tf2 = new1, new2
         broke1 = stuck1 & (np.abs(tf1) > ts)
         broke2 = stuck2 & (np.abs(tf2) > ts)
@@ -106,8 +123,12 @@ def stribeck_batch(dq1, dq2, net1, net2, i11, i12, i22, arms: ArmBatch):
         if not (broke1.any() or broke2.any()):
             break
     active = ts > 0
-    return (np.where(active, tf1, 0.0), np.where(active, tf2, 0.0),
-            stuck1 & active, stuck2 & active)
+    return (
+        np.where(active, tf1, 0.0),
+        np.where(active, tf2, 0.0),
+        stuck1 & active,
+        stuck2 & active,
+    )
 
 
 @dataclass(frozen=True)
@@ -154,13 +175,25 @@ class BatchResult:
     def size(self) -> int:
         return len(self.rmse)
 
-    def take(self, index) -> "BatchResult":
+    def take(self, index) -> BatchResult:
         """The arms selected by ``index`` (a slice or an index array)."""
-        per_arm = {n: getattr(self, n)[index] for n in
-                   ("rmse", "peak_torque", "effort", "corrective_effort", "left_region",
-                    "diverged", "saturated", "stuck")}
-        traj = {n: None if getattr(self, n) is None else getattr(self, n)[:, index]
-                for n in ("x", "u")}
+        per_arm = {
+            n: getattr(self, n)[index]
+            for n in (
+                "rmse",
+                "peak_torque",
+                "effort",
+                "corrective_effort",
+                "left_region",
+                "diverged",
+                "saturated",
+                "stuck",
+            )
+        }
+        traj = {
+            n: None if getattr(self, n) is None else getattr(self, n)[:, index]
+            for n in ("x", "u")
+        }
         return BatchResult(t=self.t, **per_arm, **traj)
 
     def column(self, name: str) -> NDArray:
@@ -168,11 +201,21 @@ class BatchResult:
         return self.rmse[:, _COLUMNS.index(name)]
 
 
-def simulate_batch(controller, arms: ArmBatch, *, model=PAPER_PARAMS,
-                   path: LPath = DEFAULT_PATH, rate: float = RATE, substeps: int = SUBSTEPS,
-                   torque_limit: ArrayLike | None = None, region=None, error_region=None,
-                   noise: SensorNoise | None = None, noise_period: int | None = None,
-                   keep: bool = False) -> BatchResult:
+def simulate_batch(
+    controller,
+    arms: ArmBatch,
+    *,
+    model=PAPER_PARAMS,
+    path: LPath = DEFAULT_PATH,
+    rate: float = RATE,
+    substeps: int = SUBSTEPS,
+    torque_limit: ArrayLike | None = None,
+    region=None,
+    error_region=None,
+    noise: SensorNoise | None = None,
+    noise_period: int | None = None,
+    keep: bool = False,
+) -> BatchResult:
     """Run one controller on every arm of the batch along ``path``.
 
     Parameters
@@ -277,13 +320,32 @@ def simulate_batch(controller, arms: ArmBatch, *, model=PAPER_PARAMS,
                 if friction_on:
                     g1, g2, m11, m12, m22 = dynamics._bias_from(conf, w1, w2, k1, k2)
                     inv = 1.0 / (m11 * m22 - m12 * m12)
-                    f1, f2, st1, st2 = stribeck_batch(w1, w2, tau1 - g1, tau2 - g2, m22 * inv,
-                                                      -m12 * inv, m11 * inv, arms)
+                    f1, f2, st1, st2 = stribeck_batch(
+                        w1,
+                        w2,
+                        tau1 - g1,
+                        tau2 - g2,
+                        m22 * inv,
+                        -m12 * inv,
+                        m11 * inv,
+                        arms,
+                    )
                     w1, w2 = np.where(st1, 0.0, w1), np.where(st2, 0.0, w2)
                     if j == 0:
                         stuck += st1 & st2
-                state = list(rk4_step((q1, q2, w1, w2), tau1 - f1, tau2 - f2, h, coeffs,
-                                      k1, k2, np_, conf))
+                state = list(
+                    rk4_step(
+                        (q1, q2, w1, w2),
+                        tau1 - f1,
+                        tau2 - f2,
+                        h,
+                        coeffs,
+                        k1,
+                        k2,
+                        np_,
+                        conf,
+                    )
+                )
             bad = ~np.isfinite(state[0] + state[1] + state[2] + state[3])
             if bad.any():
                 diverged |= bad
@@ -293,5 +355,16 @@ def simulate_batch(controller, arms: ArmBatch, *, model=PAPER_PARAMS,
     rmse[diverged] = np.inf
     for a in (peak, effort, corrective):
         a[diverged] = np.inf
-    return BatchResult(rmse, peak, effort, corrective, left | diverged, diverged, saturated,
-                       stuck / n, t, X, U)
+    return BatchResult(
+        rmse,
+        peak,
+        effort,
+        corrective,
+        left | diverged,
+        diverged,
+        saturated,
+        stuck / n,
+        t,
+        X,
+        U,
+    )

@@ -12,9 +12,9 @@ in one batch (:class:`Stack`).
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
-from typing import Callable, Mapping
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -22,18 +22,46 @@ from numpy.typing import ArrayLike, NDArray
 from ..ts.region import Region
 from . import designs
 from .batch import ArmBatch, BatchResult, simulate_batch
-from .controllers import (PID, ComputedTorque, LQRTracking, PDCTracking, clipped_memberships,
-                          lqr_schedule, pid_gains, unchecked_memberships)
+from .controllers import (
+    PID,
+    ComputedTorque,
+    LQRTracking,
+    PDCTracking,
+    clipped_memberships,
+    lqr_schedule,
+    pid_gains,
+    unchecked_memberships,
+)
 from .friction import DEFAULT_FRICTION, Stribeck
 from .params import PAPER_PARAMS, RobotParams
 from .simulate import SensorNoise
 from .trajectory import DEFAULT_PATH, LPath
 
-__all__ = ["Setup", "Family", "FAMILIES", "Stack", "Frontier", "frontiers", "pareto_front",
-           "FairComparison", "fair_comparison", "with_tip_payload",
-           "ArmSample", "sample_arms", "monte_carlo", "CONDITIONS", "TOLERANCE",
-           "REFERENCE_FAMILY", "tracking_error", "SENSOR_NOISE", "PLANT_STEP", "fair_summary",
-           "monte_carlo_summary", "operating_points", "ref_times"]
+__all__ = [
+    "Setup",
+    "Family",
+    "FAMILIES",
+    "Stack",
+    "Frontier",
+    "frontiers",
+    "pareto_front",
+    "FairComparison",
+    "fair_comparison",
+    "with_tip_payload",
+    "ArmSample",
+    "sample_arms",
+    "monte_carlo",
+    "CONDITIONS",
+    "TOLERANCE",
+    "REFERENCE_FAMILY",
+    "tracking_error",
+    "SENSOR_NOISE",
+    "PLANT_STEP",
+    "fair_summary",
+    "monte_carlo_summary",
+    "operating_points",
+    "ref_times",
+]
 
 #: The family whose designed operating point sets the effort level.
 REFERENCE_FAMILY = "ts"
@@ -121,18 +149,34 @@ class Setup:
 
     def single_run(self, controller, rate: float = 1000.0, **options):
         """One run of the single-run loop (:func:`tspaper.arm.simulate.simulate`) on the
-        nominal arm, with this setup's path, friction, noise and plant step."""
+        nominal arm, with this setup's path, friction, noise and plant step.
+        """
         from .simulate import simulate
 
-        return simulate(controller, params=self.params, path=self.path, friction=self.friction,
-                        rate=rate, substeps=self.substeps(rate), noise=self.noise, **options)
+        return simulate(
+            controller,
+            params=self.params,
+            path=self.path,
+            friction=self.friction,
+            rate=rate,
+            substeps=self.substeps(rate),
+            noise=self.noise,
+            **options,
+        )
 
 
 def _pid_family(compensation):
     def build(setup: Setup, knob: NDArray):
         kp, ki, kd = pid_gains(setup.params, knob, setup.start)
-        return PID(kp, ki, kd, params=setup.params, compensation=compensation,
-                   name=f"pid+{compensation}")
+        return PID(
+            kp,
+            ki,
+            kd,
+            params=setup.params,
+            compensation=compensation,
+            name=f"pid+{compensation}",
+        )
+
     return build
 
 
@@ -149,14 +193,20 @@ def _ct(setup: Setup, knob: NDArray):
 
 
 @lru_cache(maxsize=64)
-def _lqr_gains(params: RobotParams, path: LPath, omega: float) -> tuple[NDArray, NDArray]:
+def _lqr_gains(
+    params: RobotParams, path: LPath, omega: float
+) -> tuple[NDArray, NDArray]:
     t = np.arange(int(round(path.duration / PLANT_STEP)) + 1) * PLANT_STEP
     return lqr_schedule(params, path.reference(t, params), omega, every=100)
 
 
 def _lqr(setup: Setup, knob: NDArray):
-    schedules = [_lqr_gains(setup.params, setup.path, float(w)) for w in np.atleast_1d(knob)]
-    return LQRTracking(setup.params, schedules[0][0], np.stack([g for _, g in schedules]))
+    schedules = [
+        _lqr_gains(setup.params, setup.path, float(w)) for w in np.atleast_1d(knob)
+    ]
+    return LQRTracking(
+        setup.params, schedules[0][0], np.stack([g for _, g in schedules])
+    )
 
 
 def _ts(setup: Setup, knob: NDArray):
@@ -166,14 +216,24 @@ def _ts(setup: Setup, knob: NDArray):
         raise ValueError(f"no certified T-S design at alpha = {sorted(bad)}")
     d = found[float(np.atleast_1d(knob)[0])]
     gains = np.stack([found[a].F for a in found])
-    return PDCTracking(setup.params, gains, clipped_memberships(d.model), name="ts",
-                       set_point=d.set_point)
+    return PDCTracking(
+        setup.params,
+        gains,
+        clipped_memberships(d.model),
+        name="ts",
+        set_point=d.set_point,
+    )
 
 
 def _ts_old(setup: Setup, knob: NDArray):
     d = setup.old
-    return PDCTracking(setup.params, d.F, unchecked_memberships(d.model), name="ts-old",
-                       scale=np.asarray(knob, float)[:, None, None])
+    return PDCTracking(
+        setup.params,
+        d.F,
+        unchecked_memberships(d.model),
+        name="ts-old",
+        scale=np.asarray(knob, float)[:, None, None],
+    )
 
 
 @dataclass(frozen=True)
@@ -210,20 +270,68 @@ _BANDWIDTHS = tuple(np.round(np.geomspace(2.0, 128.0, 13), 6))
 #: Decay rates of the certified T-S family; each point is its own certified design.
 _ALPHAS = (0.2, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0)
 
-FAMILIES: dict[str, Family] = {f.name: f for f in (
-    Family("pid", "PID as printed", "none", "gain scale s", _SCALES, 1.0, _printed_pid),
-    Family("pid+G", "PID + gravity compensation", "G(q)", "bandwidth ω (rad/s)", _BANDWIDTHS,
-           None, _pid_family("gravity")),
-    Family("pid+FF", "PID + the T-S feedforward", "τ_d, G(q)", "bandwidth ω (rad/s)",
-           _BANDWIDTHS, None, _pid_family("feedforward")),
-    Family("ct", "computed torque", "M, C, K, G", "bandwidth ω (rad/s)", _BANDWIDTHS, None, _ct),
-    Family("lqr", "gain-scheduled LQR", "τ_d, G(q), linearisation", "bandwidth ω (rad/s)",
-           _BANDWIDTHS, None, _lqr),
-    Family("ts", "T-S PDC, certified gains", "τ_d, G(q), T-S model", "decay rate α (1/s)",
-           _ALPHAS, designs.REGULATOR_ALPHA, _ts),
-    Family("ts-old", "T-S PDC, first version's gains", "τ_d, G(q), T-S model", "gain scale s",
-           _SCALES, 1.0, _ts_old),
-)}
+FAMILIES: dict[str, Family] = {
+    f.name: f
+    for f in (
+        Family(
+            "pid", "PID as printed", "none", "gain scale s", _SCALES, 1.0, _printed_pid
+        ),
+        Family(
+            "pid+G",
+            "PID + gravity compensation",
+            "G(q)",
+            "bandwidth ω (rad/s)",
+            _BANDWIDTHS,
+            None,
+            _pid_family("gravity"),
+        ),
+        Family(
+            "pid+FF",
+            "PID + the T-S feedforward",
+            "τ_d, G(q)",
+            "bandwidth ω (rad/s)",
+            _BANDWIDTHS,
+            None,
+            _pid_family("feedforward"),
+        ),
+        Family(
+            "ct",
+            "computed torque",
+            "M, C, K, G",
+            "bandwidth ω (rad/s)",
+            _BANDWIDTHS,
+            None,
+            _ct,
+        ),
+        Family(
+            "lqr",
+            "gain-scheduled LQR",
+            "τ_d, G(q), linearisation",
+            "bandwidth ω (rad/s)",
+            _BANDWIDTHS,
+            None,
+            _lqr,
+        ),
+        Family(
+            "ts",
+            "T-S PDC, certified gains",
+            "τ_d, G(q), T-S model",
+            "decay rate α (1/s)",
+            _ALPHAS,
+            designs.REGULATOR_ALPHA,
+            _ts,
+        ),
+        Family(
+            "ts-old",
+            "T-S PDC, first version's gains",
+            "τ_d, G(q), T-S model",
+            "gain scale s",
+            _SCALES,
+            1.0,
+            _ts_old,
+        ),
+    )
+}
 
 
 class Stack:
@@ -310,8 +418,15 @@ class Frontier:
         return None if len(ok) == 0 else int(ok[np.argmin(self.error[ok])])
 
 
-def _run(setup: Setup, picks: Mapping[str, ArrayLike], arms: ArmBatch | None = None, *,
-         rate: float = 1000.0, torque_limit=None, keep: bool = False) -> dict[str, BatchResult]:
+def _run(
+    setup: Setup,
+    picks: Mapping[str, ArrayLike],
+    arms: ArmBatch | None = None,
+    *,
+    rate: float = 1000.0,
+    torque_limit=None,
+    keep: bool = False,
+) -> dict[str, BatchResult]:
     """Run each family at its knob values, all in one stacked batch.
 
     Without ``arms``, every run is on the nominal arm; with ``arms``, each
@@ -328,21 +443,39 @@ def _run(setup: Setup, picks: Mapping[str, ArrayLike], arms: ArmBatch | None = N
         plants, period = ArmBatch.of(setup.params, setup.friction, size=stack.size), 1
     else:
         plants, period = _tile(arms, len(parts)), arms.size
-    res = simulate_batch(stack, plants, model=setup.params, path=setup.path, rate=rate,
-                         substeps=setup.substeps(rate), torque_limit=torque_limit,
-                         region=setup.certified_region, noise=setup.noise,
-                         noise_period=period, keep=keep)
+    res = simulate_batch(
+        stack,
+        plants,
+        model=setup.params,
+        path=setup.path,
+        rate=rate,
+        substeps=setup.substeps(rate),
+        torque_limit=torque_limit,
+        region=setup.certified_region,
+        noise=setup.noise,
+        noise_period=period,
+        keep=keep,
+    )
     return dict(zip(names, stack.split(res)))
 
 
 def _tile(arms: ArmBatch, times: int) -> ArmBatch:
     rep = lambda v: np.tile(v, times)
-    return ArmBatch(arms.params * times, tuple(rep(c) for c in arms.coeffs), rep(arms.k1),
-                    rep(arms.k2), rep(arms.tau_s), rep(arms.tau_c), rep(arms.v_s),
-                    rep(arms.v_stick))
+    return ArmBatch(
+        arms.params * times,
+        tuple(rep(c) for c in arms.coeffs),
+        rep(arms.k1),
+        rep(arms.k2),
+        rep(arms.tau_s),
+        rep(arms.tau_c),
+        rep(arms.v_s),
+        rep(arms.v_stick),
+    )
 
 
-def frontiers(setup: Setup | None = None, families=None, **options) -> dict[str, Frontier]:
+def frontiers(
+    setup: Setup | None = None, families=None, **options
+) -> dict[str, Frontier]:
     """Sweep every family's knob over its grid on the nominal arm (one stacked batch)."""
     setup = Setup() if setup is None else setup
     names = list(FAMILIES) if families is None else list(families)
@@ -380,8 +513,12 @@ class FairComparison:
         from .kinematics import tip_position
 
         x = self.runs[family].x[:, 0]
-        return float(np.linalg.norm(tip_position(x[:, :2], params)
-                                    - tip_position(self.reference.q, params), axis=1).max())
+        return float(
+            np.linalg.norm(
+                tip_position(x[:, :2], params) - tip_position(self.reference.q, params),
+                axis=1,
+            ).max()
+        )
 
     def error(self, family: str) -> float:
         """Tracking error of a family at its operating point."""
@@ -451,9 +588,18 @@ class ArmSample:
     seed: int
 
 
-def sample_arms(n: int = 1000, seed: int = 2026, params: RobotParams = PAPER_PARAMS, *,
-                spread: float = 0.2, payload=(0.0, 2.0), tau_s=(1.0, 3.0),
-                tau_c_ratio=(0.5, 0.9), v_s=(0.02, 0.2), k=(0.5, 1.5)) -> ArmSample:
+def sample_arms(
+    n: int = 1000,
+    seed: int = 2026,
+    params: RobotParams = PAPER_PARAMS,
+    *,
+    spread: float = 0.2,
+    payload=(0.0, 2.0),
+    tau_s=(1.0, 3.0),
+    tau_c_ratio=(0.5, 0.9),
+    v_s=(0.02, 0.2),
+    k=(0.5, 1.5),
+) -> ArmSample:
     """``n`` arms drawn uniformly and independently (deterministic in ``seed``).
 
     Masses, lengths and inertias of both links vary by ±``spread`` about
@@ -466,28 +612,55 @@ def sample_arms(n: int = 1000, seed: int = 2026, params: RobotParams = PAPER_PAR
         raise ValueError("n must be at least 1")
     rng = np.random.default_rng(seed)
     u = lambda lo, hi: rng.uniform(lo, hi, n)
-    f = {name: u(1 - spread, 1 + spread) for name in ("m1", "m2", "L1", "L2", "I1", "I2")}
-    draws = {"payload": u(*payload), "tau_s": u(*tau_s), "tau_c_ratio": u(*tau_c_ratio),
-             "v_s": u(*v_s), "k": u(*k), **{f"{k_} factor": v for k_, v in f.items()}}
+    f = {
+        name: u(1 - spread, 1 + spread) for name in ("m1", "m2", "L1", "L2", "I1", "I2")
+    }
+    draws = {
+        "payload": u(*payload),
+        "tau_s": u(*tau_s),
+        "tau_c_ratio": u(*tau_c_ratio),
+        "v_s": u(*v_s),
+        "k": u(*k),
+        **{f"{k_} factor": v for k_, v in f.items()},
+    }
     ps, fs = [], []
     for j in range(n):
         L1, L2 = params.L1 * f["L1"][j], params.L2 * f["L2"][j]
-        p = params.replace(m1=params.m1 * f["m1"][j], m2=params.m2 * f["m2"][j], L1=L1, L2=L2,
-                           r1=params.r1 / params.L1 * L1, r2=params.r2 / params.L2 * L2,
-                           I1=params.I1 * f["I1"][j], I2=params.I2 * f["I2"][j],
-                           k1=draws["k"][j], k2=draws["k"][j])
+        p = params.replace(
+            m1=params.m1 * f["m1"][j],
+            m2=params.m2 * f["m2"][j],
+            L1=L1,
+            L2=L2,
+            r1=params.r1 / params.L1 * L1,
+            r2=params.r2 / params.L2 * L2,
+            I1=params.I1 * f["I1"][j],
+            I2=params.I2 * f["I2"][j],
+            k1=draws["k"][j],
+            k2=draws["k"][j],
+        )
         ps.append(with_tip_payload(p, draws["payload"][j]))
         ts = draws["tau_s"][j]
-        fs.append(Stribeck(tau_s=ts, tau_c=draws["tau_c_ratio"][j] * ts, v_s=draws["v_s"][j]))
-    ranges = {"masses, lengths, inertias": f"±{spread:.0%}", "payload (kg)": payload,
-              "τs (N m)": tau_s, "τc / τs": tau_c_ratio, "vs (rad/s)": v_s,
-              "k1 = k2 (N m s/rad)": k}
+        fs.append(
+            Stribeck(tau_s=ts, tau_c=draws["tau_c_ratio"][j] * ts, v_s=draws["v_s"][j])
+        )
+    ranges = {
+        "masses, lengths, inertias": f"±{spread:.0%}",
+        "payload (kg)": payload,
+        "τs (N m)": tau_s,
+        "τc / τs": tau_c_ratio,
+        "vs (rad/s)": v_s,
+        "k1 = k2 (N m s/rad)": k,
+    }
     return ArmSample(ArmBatch.of(ps, fs), draws, ranges, seed)
 
 
-def monte_carlo(setup: Setup, knob: Mapping[str, float], sample: ArmSample,
-                conditions: Mapping[str, tuple] = CONDITIONS,
-                processes: int = 2) -> dict[str, dict[str, BatchResult]]:
+def monte_carlo(
+    setup: Setup,
+    knob: Mapping[str, float],
+    sample: ArmSample,
+    conditions: Mapping[str, tuple] = CONDITIONS,
+    processes: int = 2,
+) -> dict[str, dict[str, BatchResult]]:
     """Every family at its operating point on every arm of the sample, per condition.
 
     Returns ``{condition: {family: BatchResult}}``; the same arms and the
@@ -500,8 +673,10 @@ def monte_carlo(setup: Setup, knob: Mapping[str, float], sample: ArmSample,
     # Solve the designs once, before any fork, so that the workers inherit them.
     for name in knob:
         FAMILIES[name].build(setup, np.atleast_1d(knob[name]))
-    _JOBS[:] = [(setup, dict(knob), sample.arms, rate, saturate)
-                for rate, saturate in conditions.values()]
+    _JOBS[:] = [
+        (setup, dict(knob), sample.arms, rate, saturate)
+        for rate, saturate in conditions.values()
+    ]
     try:
         if processes > 1 and "fork" in mp.get_all_start_methods() and len(_JOBS) > 1:
             with mp.get_context("fork").Pool(min(processes, len(_JOBS))) as pool:
@@ -519,8 +694,13 @@ _JOBS: list = []
 
 def _condition(i: int) -> dict[str, BatchResult]:
     setup, knob, arms, rate, saturate = _JOBS[i]
-    return _run(setup, knob, arms, rate=rate,
-                torque_limit=setup.torque_limit if saturate else None)
+    return _run(
+        setup,
+        knob,
+        arms,
+        rate=rate,
+        torque_limit=setup.torque_limit if saturate else None,
+    )
 
 
 def fair_summary(fc: FairComparison) -> dict:
@@ -531,25 +711,35 @@ def fair_summary(fc: FairComparison) -> dict:
         on_front = np.zeros(len(fr.knob), bool)
         on_front[fr.front()] = True
         fams[n] = {
-            "label": FAMILIES[n].label, "knowledge": FAMILIES[n].knowledge,
-            "knob": FAMILIES[n].knob, "operating_point": fc.knob[n],
-            "rmse_q1": float(r.rmse[0, 0]), "rmse_q2": float(r.rmse[0, 1]),
-            "rmse_dq1": float(r.rmse[0, 2]), "rmse_dq2": float(r.rmse[0, 3]),
-            "tracking_error": fc.error(n), "ratio_to_ts": fc.ratio(n),
-            "effort": float(r.effort[0]), "corrective_effort": float(r.corrective_effort[0]),
-            "peak_torque": float(r.peak_torque[0]), "within_budget":
-                bool(r.corrective_effort[0] <= fc.level * (1 + 1e-9)),
-            "frontier": {"knob": fr.knob.tolist(), "tracking_error": fr.error.tolist(),
-                         "corrective_effort": fr.cost().tolist(),
-                         "effort": fr.cost("effort").tolist(),
-                         "peak_torque": fr.cost("peak_torque").tolist(),
-                         "pareto": on_front.tolist()},
+            "label": FAMILIES[n].label,
+            "knowledge": FAMILIES[n].knowledge,
+            "knob": FAMILIES[n].knob,
+            "operating_point": fc.knob[n],
+            "rmse_q1": float(r.rmse[0, 0]),
+            "rmse_q2": float(r.rmse[0, 1]),
+            "rmse_dq1": float(r.rmse[0, 2]),
+            "rmse_dq2": float(r.rmse[0, 3]),
+            "tracking_error": fc.error(n),
+            "ratio_to_ts": fc.ratio(n),
+            "effort": float(r.effort[0]),
+            "corrective_effort": float(r.corrective_effort[0]),
+            "peak_torque": float(r.peak_torque[0]),
+            "within_budget": bool(r.corrective_effort[0] <= fc.level * (1 + 1e-9)),
+            "frontier": {
+                "knob": fr.knob.tolist(),
+                "tracking_error": fr.error.tolist(),
+                "corrective_effort": fr.cost().tolist(),
+                "effort": fr.cost("effort").tolist(),
+                "peak_torque": fr.cost("peak_torque").tolist(),
+                "pareto": on_front.tolist(),
+            },
         }
     return {"effort_level": fc.level, "reference": REFERENCE_FAMILY, "families": fams}
 
 
-def monte_carlo_summary(mc: Mapping[str, Mapping[str, BatchResult]],
-                        tolerance: float = TOLERANCE) -> dict:
+def monte_carlo_summary(
+    mc: Mapping[str, Mapping[str, BatchResult]], tolerance: float = TOLERANCE
+) -> dict:
     """Per condition and family: runs, median and 90th-percentile RMSE, fractions.
 
     "within_tolerance": both joint-angle RMSEs <= ``tolerance``;

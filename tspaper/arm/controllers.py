@@ -20,17 +20,27 @@ feedforward of the T-S law. The PDC gains come from
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import dynamics
 
-__all__ = ["PID", "PDCTracking", "ComputedTorque", "LQRTracking", "pid_gains", "lqr_schedule",
-           "reference_linearisation", "unchecked_memberships", "clipped_memberships",
-           "CT_BANDWIDTH", "COMPENSATIONS"]
+__all__ = [
+    "PID",
+    "PDCTracking",
+    "ComputedTorque",
+    "LQRTracking",
+    "pid_gains",
+    "lqr_schedule",
+    "reference_linearisation",
+    "unchecked_memberships",
+    "clipped_memberships",
+    "CT_BANDWIDTH",
+    "COMPENSATIONS",
+]
 
 #: Natural frequency (rad/s) of the computed-torque error dynamics, ζ = 1.
 CT_BANDWIDTH = 10.0
@@ -38,7 +48,9 @@ CT_BANDWIDTH = 10.0
 COMPENSATIONS = ("none", "gravity", "feedforward")
 
 
-def _model_torque(compensation: str, k: int, x: NDArray, ff: NDArray | None, params) -> NDArray:
+def _model_torque(
+    compensation: str, k: int, x: NDArray, ff: NDArray | None, params
+) -> NDArray:
     """0, G(q), or τ_d + G(q) − G(q_d) (``ff`` holds τ_d − G(q_d) per sample)."""
     if compensation == "none":
         return np.zeros(2)
@@ -48,8 +60,9 @@ def _model_torque(compensation: str, k: int, x: NDArray, ff: NDArray | None, par
 
 def _feedforward(ref, params) -> NDArray:
     """τ_d − G(q_d) for every sample of the reference, shape (N, 2)."""
-    return (dynamics.inverse_dynamics(ref.q, ref.dq, ref.ddq, params)
-            - dynamics.gravity_torque(ref.q, params))
+    return dynamics.inverse_dynamics(
+        ref.q, ref.dq, ref.ddq, params
+    ) - dynamics.gravity_torque(ref.q, params)
 
 
 @dataclass
@@ -80,18 +93,28 @@ class PID:
 
     def __post_init__(self) -> None:
         if self.compensation not in COMPENSATIONS:
-            raise ValueError(f"compensation must be one of {COMPENSATIONS}, "
-                             f"got {self.compensation!r}")
+            raise ValueError(
+                f"compensation must be one of {COMPENSATIONS}, "
+                f"got {self.compensation!r}"
+            )
         if self.compensation != "none" and self.params is None:
-            raise ValueError(f"compensation={self.compensation!r} needs the model params")
-        self.kp, self.ki, self.kd = (np.asarray(g, float) for g in (self.kp, self.ki, self.kd))
+            raise ValueError(
+                f"compensation={self.compensation!r} needs the model params"
+            )
+        self.kp, self.ki, self.kd = (
+            np.asarray(g, float) for g in (self.kp, self.ki, self.kd)
+        )
 
     def reset(self) -> None:
         self.integral = np.zeros(2)
 
     def prepare(self, ref) -> None:
         self.reset()
-        self._ff = _feedforward(ref, self.params) if self.compensation == "feedforward" else None
+        self._ff = (
+            _feedforward(ref, self.params)
+            if self.compensation == "feedforward"
+            else None
+        )
 
     def __call__(self, k, x, ref, dt) -> NDArray:
         e = ref.q[k] - x[..., :2]
@@ -100,7 +123,9 @@ class PID:
         return u + _model_torque(self.compensation, k, x, self._ff, self.params)
 
 
-def pid_gains(params, omega: ArrayLike, q: ArrayLike) -> tuple[NDArray, NDArray, NDArray]:
+def pid_gains(
+    params, omega: ArrayLike, q: ArrayLike
+) -> tuple[NDArray, NDArray, NDArray]:
     """PID gains placing a triple pole at −ω on each joint's inertia at angles ``q``.
 
     With m_j = M_jj(q), the loop m s³ + k_D s² + k_P s + k_I = m (s + ω)³ gives
@@ -140,7 +165,11 @@ class ComputedTorque:
 
     def __call__(self, k, x, ref, dt) -> NDArray:
         w = self._w
-        v = ref.ddq[k] + 2 * w * (ref.dq[k] - x[..., 2:]) + w**2 * (ref.q[k] - x[..., :2])
+        v = (
+            ref.ddq[k]
+            + 2 * w * (ref.dq[k] - x[..., 2:])
+            + w**2 * (ref.q[k] - x[..., :2])
+        )
         return dynamics.inverse_dynamics(x[..., :2], x[..., 2:], v, self.params)
 
 
@@ -188,8 +217,11 @@ class PDCTracking:
         K = np.einsum("...r,...rk->...k", h, self._flat)
         K = K.reshape(K.shape[:-1] + (m, n)) * self._s
         e = x - self._xd[k]
-        return (self._ff[k] + dynamics.gravity_torque(x[..., :2], self.params)
-                - np.einsum("...ij,...j->...i", K, e))
+        return (
+            self._ff[k]
+            + dynamics.gravity_torque(x[..., :2], self.params)
+            - np.einsum("...ij,...j->...i", K, e)
+        )
 
 
 def reference_linearisation(params, ref, step: float = 1e-6) -> tuple[NDArray, NDArray]:
@@ -208,9 +240,14 @@ def reference_linearisation(params, ref, step: float = 1e-6) -> tuple[NDArray, N
     for j in range(4):
         d = np.zeros(4)
         d[j] = step
-        fp, fm = (dynamics.forward_dynamics(
-            xd + s * d, ff + dynamics.gravity_torque(xd[:, :2] + s * d[:2], params), params)
-            for s in (1, -1))
+        fp, fm = (
+            dynamics.forward_dynamics(
+                xd + s * d,
+                ff + dynamics.gravity_torque(xd[:, :2] + s * d[:2], params),
+                params,
+            )
+            for s in (1, -1)
+        )
         cols.append((fp - fm) / (2 * step))
     A = np.stack(cols, -1)
     B = np.zeros((len(xd), 4, 2))
@@ -270,23 +307,30 @@ class LQRTracking:
         self._ff = _feedforward(ref, self.params)
         self._xd = ref.x
         g = np.asarray(self.gains, float)
-        flat = np.moveaxis(g.reshape(g.shape[:-2] + (-1,)), -2, -1)      # (..., 8, S)
-        interp = np.apply_along_axis(lambda c: np.interp(ref.t, self.times, c), -1, flat)
-        self._K = np.moveaxis(interp, -1, 0).reshape((len(ref.t),) + g.shape[:-3] + (2, 4))
+        flat = np.moveaxis(g.reshape(g.shape[:-2] + (-1,)), -2, -1)  # (..., 8, S)
+        interp = np.apply_along_axis(
+            lambda c: np.interp(ref.t, self.times, c), -1, flat
+        )
+        self._K = np.moveaxis(interp, -1, 0).reshape(
+            (len(ref.t),) + g.shape[:-3] + (2, 4)
+        )
 
     def __call__(self, k, x, ref, dt) -> NDArray:
         e = x - self._xd[k]
-        return (self._ff[k] + dynamics.gravity_torque(x[..., :2], self.params)
-                - np.einsum("...ij,...j->...i", self._K[k], e))
+        return (
+            self._ff[k]
+            + dynamics.gravity_torque(x[..., :2], self.params)
+            - np.einsum("...ij,...j->...i", self._K[k], e)
+        )
 
 
 def unchecked_memberships(model):
-    """x -> memberships that never raise; the simulator flags region exits itself."""
+    """X -> memberships that never raise; the simulator flags region exits itself."""
     return lambda x: model.memberships_from_premises(model.premises(x))
 
 
 def clipped_memberships(model):
-    """x -> memberships with the premises clipped to their bounds (always convex).
+    """X -> memberships with the premises clipped to their bounds (always convex).
 
     Outside the model's premise bounds the blend stays a convex combination
     of the designed gains instead of extrapolating them.

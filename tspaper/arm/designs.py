@@ -15,22 +15,52 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..ts.lmi import (DiskPoles, GainBound, InputBound, InsideBox, PDCDesign, PDCProblem,
-                      design_pdc)
+from ..ts.lmi import (
+    DiskPoles,
+    GainBound,
+    InputBound,
+    InsideBox,
+    PDCDesign,
+    PDCProblem,
+    design_pdc,
+)
 from ..ts.region import Region
 from . import dynamics
 from .models import gravity_model, trapezoid_model
 from .params import PAPER_PARAMS
 from .trajectory import DEFAULT_PATH, LPath
 
-__all__ = ["RegulatorDesign", "certified_design", "set_point_design", "regulator_problem",
-           "legacy_design", "tracking_design", "path_design", "path_designs", "torque_limits", "REGULATOR_REGION",
-           "REGULATOR_ALPHA", "POLE_DISK", "SAMPLE_PERIOD", "TORQUE_MARGIN", "REGULATOR_SHAPE",
-           "ellipsoid_extents", "boundary_states", "regulation_runs", "compare_model_forms",
-           "tradeoff_curves", "INITIAL_ANGLES", "UltimateBound", "friction_ultimate_bound",
-           "descriptor_design",
-           "CERTIFIED_REGION", "CERTIFIED_GAIN_BOUND", "CERTIFIED_ALPHA", "TRACKING_ALPHA",
-           "TRACKING_GAIN_BOUND"]
+__all__ = [
+    "RegulatorDesign",
+    "certified_design",
+    "set_point_design",
+    "regulator_problem",
+    "legacy_design",
+    "tracking_design",
+    "path_design",
+    "path_designs",
+    "torque_limits",
+    "REGULATOR_REGION",
+    "REGULATOR_ALPHA",
+    "POLE_DISK",
+    "SAMPLE_PERIOD",
+    "TORQUE_MARGIN",
+    "REGULATOR_SHAPE",
+    "ellipsoid_extents",
+    "boundary_states",
+    "regulation_runs",
+    "compare_model_forms",
+    "tradeoff_curves",
+    "INITIAL_ANGLES",
+    "UltimateBound",
+    "friction_ultimate_bound",
+    "descriptor_design",
+    "CERTIFIED_REGION",
+    "CERTIFIED_GAIN_BOUND",
+    "CERTIFIED_ALPHA",
+    "TRACKING_ALPHA",
+    "TRACKING_GAIN_BOUND",
+]
 
 #: Errors the regulator's model covers: |q_i − q_i*| <= 1.5 rad, |q̇_i| <= 3 rad/s.
 REGULATOR_REGION = Region.symmetric([1.5, 1.5, 3.0, 3.0], name="regulator")
@@ -96,7 +126,9 @@ class RegulatorDesign:
     F = property(lambda self: self.pdc.F, doc="Gains F_i, shape (r, 2, 4).")
     X = property(lambda self: self.pdc.X, doc="LMI variable; V = eᵀ X⁻¹ e.")
     alpha = property(lambda self: self.pdc.alpha, doc="Certified decay rate (1/s).")
-    model = property(lambda self: self.pdc.model, doc="The T-S model (error coordinates).")
+    model = property(
+        lambda self: self.pdc.model, doc="The T-S model (error coordinates)."
+    )
     region = property(lambda self: self.pdc.region, doc="Region of errors.")
 
     def gain(self, e: ArrayLike) -> NDArray:
@@ -111,12 +143,19 @@ class RegulatorDesign:
     def in_ellipsoid(self, x: ArrayLike) -> NDArray:
         """eᵀ X⁻¹ e / c: at most one inside the guaranteed set."""
         e = np.asarray(x, float) - self.set_point
-        return np.einsum("...i,ij,...j->...", e, self.pdc.lyapunov, e) / self.ellipsoid_level
+        return (
+            np.einsum("...i,ij,...j->...", e, self.pdc.lyapunov, e)
+            / self.ellipsoid_level
+        )
 
 
-def regulator_problem(params=PAPER_PARAMS, set_point: ArrayLike | None = None,
-                      region: Region = REGULATOR_REGION, torque_scale: float = 1.0,
-                      disk=POLE_DISK) -> tuple[PDCProblem, NDArray, NDArray]:
+def regulator_problem(
+    params=PAPER_PARAMS,
+    set_point: ArrayLike | None = None,
+    region: Region = REGULATOR_REGION,
+    torque_scale: float = 1.0,
+    disk=POLE_DISK,
+) -> tuple[PDCProblem, NDArray, NDArray]:
     """The regulator's LMIs, compiled once with the decay rate as a parameter.
 
     Constraints: the pole disk, the torque bound on the guaranteed ellipsoid
@@ -131,7 +170,11 @@ def regulator_problem(params=PAPER_PARAMS, set_point: ArrayLike | None = None,
     limit : ndarray (2,)
         The torque limits.
     """
-    xs = np.zeros(4) if set_point is None else np.r_[np.asarray(set_point, float)[:2], 0, 0]
+    xs = (
+        np.zeros(4)
+        if set_point is None
+        else np.r_[np.asarray(set_point, float)[:2], 0, 0]
+    )
     model = gravity_model(params, region, xs)
     limit = torque_limits(params) * torque_scale
     offset = dynamics.gravity_torque(xs[:2], params)
@@ -139,13 +182,18 @@ def regulator_problem(params=PAPER_PARAMS, set_point: ArrayLike | None = None,
     if np.any(mu <= 0):
         raise ValueError("the torque limits cannot hold the arm at this set point")
     cons = [DiskPoles(*disk), InputBound(mu=mu), InsideBox(region)]
-    prob = PDCProblem(model, constraints=cons, objective="ellipsoid", shape=REGULATOR_SHAPE)
+    prob = PDCProblem(
+        model, constraints=cons, objective="ellipsoid", shape=REGULATOR_SHAPE
+    )
     return prob, offset, limit
 
 
-def set_point_design(params=PAPER_PARAMS, set_point: ArrayLike = (0.0, 0.0),
-                     alpha: float = REGULATOR_ALPHA,
-                     region: Region = REGULATOR_REGION) -> RegulatorDesign:
+def set_point_design(
+    params=PAPER_PARAMS,
+    set_point: ArrayLike = (0.0, 0.0),
+    alpha: float = REGULATOR_ALPHA,
+    region: Region = REGULATOR_REGION,
+) -> RegulatorDesign:
     """The certified regulator for the rest point q* (see :func:`regulator_problem`)."""
     prob, offset, limit = regulator_problem(params, set_point, region)
     pdc = prob.solve(alpha)
@@ -166,8 +214,9 @@ def certified_design(params=PAPER_PARAMS) -> RegulatorDesign:
     return set_point_design(params, (0.0, 0.0))
 
 
-def path_design(params=PAPER_PARAMS, path: LPath = DEFAULT_PATH,
-                alpha: float = REGULATOR_ALPHA) -> RegulatorDesign:
+def path_design(
+    params=PAPER_PARAMS, path: LPath = DEFAULT_PATH, alpha: float = REGULATOR_ALPHA
+) -> RegulatorDesign:
     """The certified regulator for the start of ``path``: the T-S gains for tracking it.
 
     :func:`set_point_design` at the first reference point. Its region
@@ -185,8 +234,9 @@ def path_design(params=PAPER_PARAMS, path: LPath = DEFAULT_PATH,
     return design
 
 
-def path_designs(params=PAPER_PARAMS, path: LPath = DEFAULT_PATH,
-                 alphas: tuple = (REGULATOR_ALPHA,)) -> dict:
+def path_designs(
+    params=PAPER_PARAMS, path: LPath = DEFAULT_PATH, alphas: tuple = (REGULATOR_ALPHA,)
+) -> dict:
     """:func:`path_design` for several decay rates; the LMIs are compiled once per path.
 
     Returns
@@ -218,9 +268,12 @@ def _path_solve(params, path: LPath, alpha: float):
         return exc
 
 
-def legacy_design(params=PAPER_PARAMS, alpha: float = CERTIFIED_ALPHA,
-                  region: Region = CERTIFIED_REGION,
-                  gain_bound: float = CERTIFIED_GAIN_BOUND) -> PDCDesign:
+def legacy_design(
+    params=PAPER_PARAMS,
+    alpha: float = CERTIFIED_ALPHA,
+    region: Region = CERTIFIED_REGION,
+    gain_bound: float = CERTIFIED_GAIN_BOUND,
+) -> PDCDesign:
     """The first version's regulator: trapezoid model, gravity as uncertainty, ‖F_i‖ <= μ.
 
     Certified in continuous time on its region; its gains are too high for
@@ -230,8 +283,11 @@ def legacy_design(params=PAPER_PARAMS, alpha: float = CERTIFIED_ALPHA,
     return design_pdc(model, alpha, constraints=(GainBound(gain_bound),))
 
 
-def tracking_design(params=PAPER_PARAMS, alpha: float = TRACKING_ALPHA,
-                    gain_bound: float = TRACKING_GAIN_BOUND) -> PDCDesign:
+def tracking_design(
+    params=PAPER_PARAMS,
+    alpha: float = TRACKING_ALPHA,
+    gain_bound: float = TRACKING_GAIN_BOUND,
+) -> PDCDesign:
     """Certified PDC design for the gravity-compensated arm.
 
     With u = G(q) + v the arm is x' = A₀(x) x + B(x) v, where A₀ is A with
@@ -253,15 +309,25 @@ def boundary_states(design: RegulatorDesign, n: int = 8, seed: int = 0) -> NDArr
     random directions (deterministic in ``seed``).
     """
     rng = np.random.default_rng(seed)
-    dirs = np.concatenate([np.eye(4)[[0, 0, 1, 1]] * [[1], [-1], [1], [-1]],
-                           rng.normal(size=(max(n - 4, 0), 4))])[:n]
+    dirs = np.concatenate(
+        [
+            np.eye(4)[[0, 0, 1, 1]] * [[1], [-1], [1], [-1]],
+            rng.normal(size=(max(n - 4, 0), 4)),
+        ]
+    )[:n]
     P = design.pdc.lyapunov
     scale = np.sqrt(design.ellipsoid_level / np.einsum("ni,ij,nj->n", dirs, P, dirs))
     return design.set_point + dirs * scale[:, None]
 
 
-def regulation_runs(design: RegulatorDesign, starts: ArrayLike, t_final: float = 6.0,
-                    params=PAPER_PARAMS, friction=None, substeps: int = 1) -> list:
+def regulation_runs(
+    design: RegulatorDesign,
+    starts: ArrayLike,
+    t_final: float = 6.0,
+    params=PAPER_PARAMS,
+    friction=None,
+    substeps: int = 1,
+) -> list:
     """Sampled-data runs (ZOH at the design's period, torques saturated at its limits).
 
     One RK4 step per sample by default: the fastest closed-loop mode is
@@ -273,10 +339,20 @@ def regulation_runs(design: RegulatorDesign, starts: ArrayLike, t_final: float =
         e = x - design.set_point
         return -(design.gain(e) @ e)
 
-    return [regulate_sampled(law, x0, t_final, params, rate=1.0 / design.sample_period,
-                             torque_limit=design.torque_limit, offset=design.offset,
-                             friction=friction, substeps=substeps)
-            for x0 in np.atleast_2d(starts)]
+    return [
+        regulate_sampled(
+            law,
+            x0,
+            t_final,
+            params,
+            rate=1.0 / design.sample_period,
+            torque_limit=design.torque_limit,
+            offset=design.offset,
+            friction=friction,
+            substeps=substeps,
+        )
+        for x0 in np.atleast_2d(starts)
+    ]
 
 
 #: Initial angles (rad) the ellipsoid must contain when the input bound is minimised.
@@ -289,16 +365,21 @@ def _initial_set(n: int = 4) -> NDArray:
     return np.array([[s1 * a, s2 * a, 0.0, 0.0] for s1 in (-1, 1) for s2 in (-1, 1)])
 
 
-def _least_scale_problem(model, region: Region, params=PAPER_PARAMS,
-                         disk=POLE_DISK) -> PDCProblem:
-    """min s with |v_k| <= s·limit_k on an ellipsoid that contains the initial set.
+def _least_scale_problem(
+    model, region: Region, params=PAPER_PARAMS, disk=POLE_DISK
+) -> PDCProblem:
+    """Min s with |v_k| <= s·limit_k on an ellipsoid that contains the initial set.
 
     Compiled once with α as a parameter.
     """
     from ..ts.lmi import ContainsPoints
 
-    cons = [DiskPoles(*disk), InputBound(mu=None, weights=torque_limits(params)),
-            ContainsPoints(_initial_set()), InsideBox(region)]
+    cons = [
+        DiskPoles(*disk),
+        InputBound(mu=None, weights=torque_limits(params)),
+        ContainsPoints(_initial_set()),
+        InsideBox(region),
+    ]
     return PDCProblem(model, constraints=cons, objective="input_bound")
 
 
@@ -322,19 +403,29 @@ def compare_model_forms(params=PAPER_PARAMS, alpha: float = REGULATOR_ALPHA):
 
     limit = torque_limits(params)
     forms = {
-        "(a) trapezoid, gravity as uncertainty": (trapezoid_model(params, CERTIFIED_REGION),
-                                                  CERTIFIED_REGION),
-        "(b) gravity as premises": (gravity_model(params, REGULATOR_REGION), REGULATOR_REGION),
+        "(a) trapezoid, gravity as uncertainty": (
+            trapezoid_model(params, CERTIFIED_REGION),
+            CERTIFIED_REGION,
+        ),
+        "(b) gravity as premises": (
+            gravity_model(params, REGULATOR_REGION),
+            REGULATOR_REGION,
+        ),
     }
     rows = {}
     for name, (model, region) in forms.items():
         cons = [DiskPoles(*POLE_DISK), InputBound(mu=limit), Box(region)]
         t0 = time.perf_counter()
-        prob = PDCProblem(model, constraints=cons, objective="ellipsoid", shape=REGULATOR_SHAPE)
+        prob = PDCProblem(
+            model, constraints=cons, objective="ellipsoid", shape=REGULATOR_SHAPE
+        )
         out = prob.try_solve(alpha)
         elapsed = time.perf_counter() - t0
-        ext = (ellipsoid_extents(out.design.X) if out.design is not None
-               else (float("nan"), float("nan")))
+        ext = (
+            ellipsoid_extents(out.design.X)
+            if out.design is not None
+            else (float("nan"), float("nan"))
+        )
         least = _least_scale_problem(model, region, params).try_solve(alpha)
         rows[name] = {
             "rules": str(model.rules),
@@ -344,8 +435,9 @@ def compare_model_forms(params=PAPER_PARAMS, alpha: float = REGULATOR_ALPHA):
             "time (s)": elapsed,
             "guaranteed |q1| (rad)": ext[0],
             "guaranteed |q2| (rad)": ext[1],
-            "least torque scale": (least.design.input_bound if least.design is not None
-                                   else float("nan")),
+            "least torque scale": (
+                least.design.input_bound if least.design is not None else float("nan")
+            ),
             "least scale outcome": least.status,
         }
     from ..ts.lmi import design_descriptor_pdc
@@ -355,21 +447,34 @@ def compare_model_forms(params=PAPER_PARAMS, alpha: float = REGULATOR_ALPHA):
     dm = descriptor_model(params, REGULATOR_REGION)
     t0 = time.perf_counter()
     try:
-        dd = design_descriptor_pdc(dm, alpha, input_bound=limit,
-                                   inside=REGULATOR_REGION.box[:, 1], shape=REGULATOR_SHAPE)
+        dd = design_descriptor_pdc(
+            dm,
+            alpha,
+            input_bound=limit,
+            inside=REGULATOR_REGION.box[:, 1],
+            shape=REGULATOR_SHAPE,
+        )
         outcome, ext = "certified", ellipsoid_extents(dd.X1)
         blocks = len(dd.block_max_eig)
     except (InfeasibleLMI, LMINumericalError) as err:
-        outcome = "infeasible" if isinstance(err, InfeasibleLMI) else "numerical failure"
+        outcome = (
+            "infeasible" if isinstance(err, InfeasibleLMI) else "numerical failure"
+        )
         ext, blocks = (float("nan"), float("nan")), float("nan")
     try:
-        least_d = design_descriptor_pdc(dm, alpha, input_bound=limit,
-                                        inside=REGULATOR_REGION.box[:, 1],
-                                        least_scale_from=_initial_set())
+        least_d = design_descriptor_pdc(
+            dm,
+            alpha,
+            input_bound=limit,
+            inside=REGULATOR_REGION.box[:, 1],
+            least_scale_from=_initial_set(),
+        )
         least_scale, least_status = least_d.scale, "certified"
     except (InfeasibleLMI, LMINumericalError) as err:
         least_scale = float("nan")
-        least_status = "infeasible" if isinstance(err, InfeasibleLMI) else "numerical failure"
+        least_status = (
+            "infeasible" if isinstance(err, InfeasibleLMI) else "numerical failure"
+        )
     rows["(c) descriptor, no pole disk"] = {
         "rules": f"{len(dm.A)} A × {len(dm.E)} E",
         "uncertainty channels": dm.uncertainty.channels,
@@ -384,8 +489,11 @@ def compare_model_forms(params=PAPER_PARAMS, alpha: float = REGULATOR_ALPHA):
     return pd.DataFrame(rows).T
 
 
-def descriptor_design(params=PAPER_PARAMS, alpha: float = REGULATOR_ALPHA,
-                      region: Region = REGULATOR_REGION):
+def descriptor_design(
+    params=PAPER_PARAMS,
+    alpha: float = REGULATOR_ALPHA,
+    region: Region = REGULATOR_REGION,
+):
     """The regulator in descriptor form: decay rate, torque bound, largest ellipsoid.
 
     No pole-region constraint: the descriptor LMIs of
@@ -394,13 +502,18 @@ def descriptor_design(params=PAPER_PARAMS, alpha: float = REGULATOR_ALPHA,
     from ..ts.lmi import design_descriptor_pdc
     from .models import descriptor_model
 
-    return design_descriptor_pdc(descriptor_model(params, region), alpha,
-                                 input_bound=torque_limits(params),
-                                 inside=region.box[:, 1], shape=REGULATOR_SHAPE)
+    return design_descriptor_pdc(
+        descriptor_model(params, region),
+        alpha,
+        input_bound=torque_limits(params),
+        inside=region.box[:, 1],
+        shape=REGULATOR_SHAPE,
+    )
 
 
-def tradeoff_curves(params=PAPER_PARAMS, scales=(0.5, 1.0, 1.5, 2.0),
-                    alphas=(0.0, 0.2, 0.5, 1.0)) -> dict:
+def tradeoff_curves(
+    params=PAPER_PARAMS, scales=(0.5, 1.0, 1.5, 2.0), alphas=(0.0, 0.2, 0.5, 1.0)
+) -> dict:
     """Guaranteed angles against the torque limits, and the least torque scale against α.
 
     The first curve re-solves :func:`regulator_problem` with the limits
@@ -417,18 +530,28 @@ def tradeoff_curves(params=PAPER_PARAMS, scales=(0.5, 1.0, 1.5, 2.0),
     for s in scales:
         prob, _, _ = regulator_problem(params, torque_scale=s)
         out = prob.try_solve(REGULATOR_ALPHA)
-        e = ellipsoid_extents(out.design.X) if out.design is not None else (np.nan, np.nan)
+        e = (
+            ellipsoid_extents(out.design.X)
+            if out.design is not None
+            else (np.nan, np.nan)
+        )
         q1.append(e[0])
         q2.append(e[1])
-    prob = _least_scale_problem(gravity_model(params, REGULATOR_REGION), REGULATOR_REGION,
-                                params)
+    prob = _least_scale_problem(
+        gravity_model(params, REGULATOR_REGION), REGULATOR_REGION, params
+    )
     mus = []
     for a in alphas:
         out = prob.try_solve(a)
         mus.append(out.design.input_bound if out.design is not None else np.nan)
-    return {"ellipsoid": {"torque scale": np.array(scales), "q1 extent": np.array(q1),
-                          "q2 extent": np.array(q2)},
-            "decay": {"alpha": np.array(alphas), "least scale": np.array(mus)}}
+    return {
+        "ellipsoid": {
+            "torque scale": np.array(scales),
+            "q1 extent": np.array(q1),
+            "q2 extent": np.array(q2),
+        },
+        "decay": {"alpha": np.array(alphas), "least scale": np.array(mus)},
+    }
 
 
 @dataclass(frozen=True)
@@ -468,5 +591,10 @@ def friction_ultimate_bound(design: RegulatorDesign, friction) -> UltimateBound:
     beta = float(max(np.linalg.norm(S @ B, 2) for B in design.pdc.B))
     w = float(np.sqrt(2.0) * friction.tau_s)
     level = beta * w / design.alpha
-    return UltimateBound(beta, w, level, bool(level <= np.sqrt(design.ellipsoid_level)),
-                         ellipsoid_extents(design.X, level**2))
+    return UltimateBound(
+        beta,
+        w,
+        level,
+        bool(level <= np.sqrt(design.ellipsoid_level)),
+        ellipsoid_extents(design.X, level**2),
+    )

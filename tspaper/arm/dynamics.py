@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import math
 from types import SimpleNamespace
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -59,8 +58,10 @@ MATH_BACKEND = SimpleNamespace(
 def _is_single(*arrays, sizes) -> bool:
     """True for one state given as 1-D sequences: use the float fast path."""
     for a, n in zip(arrays, sizes):
-        if not ((type(a) is np.ndarray and a.shape == (n,))
-                or (type(a) in (list, tuple) and len(a) == n and np.ndim(a) == 1)):
+        if not (
+            (type(a) is np.ndarray and a.shape == (n,))
+            or (type(a) in (list, tuple) and len(a) == n and np.ndim(a) == 1)
+        ):
             return False
     return True
 
@@ -112,8 +113,12 @@ def _matrix_entries(z, p) -> tuple[list, list]:
     z1, z2, z3, z4, z5, z6, z7, z8, z9, z10, z11 = z
     a_rows = [
         [z1 + z2, z1, z3 + 2 * z4 - a3 * p.k1 * z11, z4 + z5 * p.k2],
-        [z6 + z7, z6, z8 - 2 * z9 + (a3 * z11 + a2 * z10) * p.k1,
-         -z9 - (a1 * z11 + 2 * a2 * z10) * p.k2],
+        [
+            z6 + z7,
+            z6,
+            z8 - 2 * z9 + (a3 * z11 + a2 * z10) * p.k1,
+            -z9 - (a1 * z11 + 2 * a2 * z10) * p.k2,
+        ],
     ]
     b_rows = [
         [a3 * z11, -z5],
@@ -152,8 +157,12 @@ def coriolis_matrix(q: ArrayLike, dq: ArrayLike, params) -> NDArray:
     s = np.sin(q[..., 1])
     dq1, dq2 = dq[..., 0], dq[..., 1]
     return np.stack(
-        [np.stack([-2 * a2 * s * dq2, -a2 * s * dq2], -1),
-         np.stack([a2 * s * dq1, np.zeros_like(s)], -1)], -2)
+        [
+            np.stack([-2 * a2 * s * dq2, -a2 * s * dq2], -1),
+            np.stack([a2 * s * dq1, np.zeros_like(s)], -1),
+        ],
+        -2,
+    )
 
 
 def gravity_torque(q: ArrayLike, params) -> NDArray:
@@ -182,10 +191,13 @@ def inverse_dynamics(q: ArrayLike, dq: ArrayLike, ddq: ArrayLike, params) -> NDA
         h1, h2, m11, m12, m22 = bias_and_mass(q1, q2, w1, w2, coeffs, k1, k2)
         return np.array([m11 * v1 + m12 * v2 + h1, m12 * v1 + m22 * v2 + h2])
     q, dq, ddq = (np.asarray(v, dtype=float) for v in (q, dq, ddq))
-    h1, h2, m11, m12, m22 = bias_and_mass(q[..., 0], q[..., 1], dq[..., 0], dq[..., 1],
-                                          coeffs, k1, k2, NUMPY_BACKEND)
+    h1, h2, m11, m12, m22 = bias_and_mass(
+        q[..., 0], q[..., 1], dq[..., 0], dq[..., 1], coeffs, k1, k2, NUMPY_BACKEND
+    )
     v1, v2 = ddq[..., 0], ddq[..., 1]
-    return np.stack(np.broadcast_arrays(m11 * v1 + m12 * v2 + h1, m12 * v1 + m22 * v2 + h2), -1)
+    return np.stack(
+        np.broadcast_arrays(m11 * v1 + m12 * v2 + h1, m12 * v1 + m22 * v2 + h2), -1
+    )
 
 
 def forward_dynamics(x: ArrayLike, tau: ArrayLike, params) -> NDArray:
@@ -212,17 +224,25 @@ def forward_dynamics(x: ArrayLike, tau: ArrayLike, params) -> NDArray:
     coeffs, k1, k2 = params.coefficients, params.k1, params.k2
     if _is_single(x, tau, sizes=(4, 2)):
         q1, q2, dq1, dq2 = map(float, x)
-        return np.array((dq1, dq2, *accelerations(q1, q2, dq1, dq2, float(tau[0]),
-                                                  float(tau[1]), coeffs, k1, k2)))
+        return np.array(
+            (
+                dq1,
+                dq2,
+                *accelerations(
+                    q1, q2, dq1, dq2, float(tau[0]), float(tau[1]), coeffs, k1, k2
+                ),
+            )
+        )
     q1, q2, dq1, dq2 = _split(x)
     tau = np.asarray(tau, dtype=float)
-    ddq1, ddq2 = accelerations(q1, q2, dq1, dq2, tau[..., 0], tau[..., 1], coeffs, k1, k2,
-                               NUMPY_BACKEND)
+    ddq1, ddq2 = accelerations(
+        q1, q2, dq1, dq2, tau[..., 0], tau[..., 1], coeffs, k1, k2, NUMPY_BACKEND
+    )
     return np.stack(np.broadcast_arrays(dq1, dq2, ddq1, ddq2), -1)
 
 
 def bias_and_mass(q1, q2, dq1, dq2, coeffs, k1, k2, xp=MATH_BACKEND) -> tuple:
-    """h = C(q, dq) dq + K dq + G(q) and the entries (m11, m12, m22) of M(q).
+    """H = C(q, dq) dq + K dq + G(q) and the entries (m11, m12, m22) of M(q).
 
     The one place where the equations of motion of eq. (2) are written out;
     :func:`forward_dynamics`, :func:`inverse_dynamics` and the simulators
@@ -267,8 +287,9 @@ def _bias_from(conf, dq1, dq2, k1, k2) -> tuple:
     return h1, h2, m11, m12, m22
 
 
-def accelerations(q1, q2, dq1, dq2, tau1, tau2, coeffs, k1, k2, xp=MATH_BACKEND,
-                  conf=None) -> tuple:
+def accelerations(
+    q1, q2, dq1, dq2, tau1, tau2, coeffs, k1, k2, xp=MATH_BACKEND, conf=None
+) -> tuple:
     """Joint accelerations M(q)⁻¹ (τ − h), on floats or arrays (see :func:`bias_and_mass`).
 
     ``conf`` may pass :func:`configuration_terms` at (q1, q2), already computed.
@@ -370,8 +391,9 @@ def energy(x: ArrayLike, params) -> NDArray:
     return kinetic + potential
 
 
-def free_response(x0: ArrayLike, t_final: float, params, n: int = 501,
-                  rtol: float = 1e-12) -> tuple[NDArray, NDArray]:
+def free_response(
+    x0: ArrayLike, t_final: float, params, n: int = 501, rtol: float = 1e-12
+) -> tuple[NDArray, NDArray]:
     """Unforced motion from ``x0``: times (n,) and states (n, 4).
 
     Integrated with DOP853 at ``rtol = atol``; used for the energy check.
@@ -379,8 +401,15 @@ def free_response(x0: ArrayLike, t_final: float, params, n: int = 501,
     from scipy.integrate import solve_ivp
 
     t = np.linspace(0.0, t_final, n)
-    sol = solve_ivp(lambda _, x: forward_dynamics(x, (0.0, 0.0), params), (0.0, t_final),
-                    np.asarray(x0, float), method="DOP853", rtol=rtol, atol=rtol, t_eval=t)
+    sol = solve_ivp(
+        lambda _, x: forward_dynamics(x, (0.0, 0.0), params),
+        (0.0, t_final),
+        np.asarray(x0, float),
+        method="DOP853",
+        rtol=rtol,
+        atol=rtol,
+        t_eval=t,
+    )
     if not sol.success:
         raise RuntimeError(f"integration failed: {sol.message}")
     return sol.t, sol.y.T

@@ -50,7 +50,7 @@ class Stribeck:
         """λ1 of eq. (22): (τc + (τs − τc) exp(−(v/vs)²)) sign(v)."""
         if v == 0.0:
             return 0.0
-        mag = self.tau_c + (self.tau_s - self.tau_c) * math.exp(-(v / self.v_s) ** 2)
+        mag = self.tau_c + (self.tau_s - self.tau_c) * math.exp(-((v / self.v_s) ** 2))
         return math.copysign(mag, v)
 
     def torques(self, dq1: float, dq2: float, net1: float, net2: float, inv_m):
@@ -82,7 +82,7 @@ class Stribeck:
         ts = self.tau_s
         for _ in range(3):  # at most one break-away per joint, then settle
             if stuck1 and stuck2:
-                tf1, tf2 = net1, net2          # M⁻¹(net − tf) = 0
+                tf1, tf2 = net1, net2  # M⁻¹(net − tf) = 0
             elif stuck1:
                 tf1 = net1 + i12 / i11 * (net2 - tf2)
             elif stuck2:

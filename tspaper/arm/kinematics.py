@@ -30,7 +30,9 @@ def tip_position(q: ArrayLike, params) -> NDArray:
     """
     q = np.asarray(q, dtype=float)
     q12 = q[..., 0] + q[..., 1]
-    return elbow_position(q, params) + params.L2 * np.stack([np.sin(q12), np.cos(q12)], -1)
+    return elbow_position(q, params) + params.L2 * np.stack(
+        [np.sin(q12), np.cos(q12)], -1
+    )
 
 
 def tip_jacobian(q: ArrayLike, params) -> NDArray:

@@ -9,20 +9,38 @@ the paper's own 8-rule model and eq. (21) are audited in
 
 from __future__ import annotations
 
-from typing import Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..ts.reduction import ReducedModel, attach_frozen_uncertainty, centre_radius, reduce_premises
+from ..ts.reduction import (
+    ReducedModel,
+    attach_frozen_uncertainty,
+    centre_radius,
+    reduce_premises,
+)
 from ..ts.region import Region
 from ..ts.sector import SectorModel, sector_model
 from . import dynamics
 from .params import lumped_coefficients
-from .premises import PAPER_REGION, PREMISE_NAMES, _refined_extremes, premise_bounds, premise_index
+from .premises import (
+    PAPER_REGION,
+    PREMISE_NAMES,
+    _refined_extremes,
+    premise_bounds,
+    premise_index,
+)
 
-__all__ = ["full_model", "reduced_model", "coupled_reduced_model", "trapezoid_model",
-           "gravity_model", "descriptor_model", "PAPER_KEPT"]
+__all__ = [
+    "full_model",
+    "reduced_model",
+    "coupled_reduced_model",
+    "trapezoid_model",
+    "gravity_model",
+    "descriptor_model",
+    "PAPER_KEPT",
+]
 
 #: The premises the paper keeps (section 4); the other eight are frozen.
 PAPER_KEPT = ("z5", "z10", "z11")
@@ -37,24 +55,33 @@ def _arm_functions(params):
 
     def exact(x):
         return dynamics.state_matrices(x, params)
+
     return premises, matrices, exact
 
 
 def _bounds(params, region, bounds):
-    return premise_bounds(params, region) if bounds is None else np.asarray(bounds, float)
+    return (
+        premise_bounds(params, region) if bounds is None else np.asarray(bounds, float)
+    )
 
 
-def full_model(params, region: Region = PAPER_REGION,
-               bounds: ArrayLike | None = None) -> SectorModel:
+def full_model(
+    params, region: Region = PAPER_REGION, bounds: ArrayLike | None = None
+) -> SectorModel:
     """The exact 2^11 = 2048-rule T-S model of the arm over ``region``."""
     premises, matrices, _ = _arm_functions(params)
-    return sector_model(premises, _bounds(params, region, bounds), matrices, PREMISE_NAMES,
-                        region)
+    return sector_model(
+        premises, _bounds(params, region, bounds), matrices, PREMISE_NAMES, region
+    )
 
 
-def reduced_model(params, region: Region = PAPER_REGION, kept: Sequence[str] = PAPER_KEPT,
-                  bounds: ArrayLike | None = None,
-                  dependent: Mapping[str, Mapping[str, float]] | None = None) -> ReducedModel:
+def reduced_model(
+    params,
+    region: Region = PAPER_REGION,
+    kept: Sequence[str] = PAPER_KEPT,
+    bounds: ArrayLike | None = None,
+    dependent: Mapping[str, Mapping[str, float]] | None = None,
+) -> ReducedModel:
     """A T-S model of the arm on the premises ``kept``; the others frozen.
 
     The frozen premises carry the rigorous uncertainty
@@ -75,24 +102,39 @@ def reduced_model(params, region: Region = PAPER_REGION, kept: Sequence[str] = P
     """
     premise_index(kept)
     premises, matrices, exact = _arm_functions(params)
-    return reduce_premises(premises, _bounds(params, region, bounds), matrices, PREMISE_NAMES,
-                           kept, dependent=dependent, region=region, exact=exact)
+    return reduce_premises(
+        premises,
+        _bounds(params, region, bounds),
+        matrices,
+        PREMISE_NAMES,
+        kept,
+        dependent=dependent,
+        region=region,
+        exact=exact,
+    )
 
 
-def coupled_reduced_model(params, region: Region = PAPER_REGION,
-                          bounds: ArrayLike | None = None) -> ReducedModel:
+def coupled_reduced_model(
+    params, region: Region = PAPER_REGION, bounds: ArrayLike | None = None
+) -> ReducedModel:
     """A 4-rule model on (z10, z11), with z5 = a3 z11 + a2 z10 substituted.
 
     z5 is an exact linear function of z10 and z11, so keeping it as a third
     premise only adds vertices the arm cannot reach.
     """
     _, a2, a3, _, _ = lumped_coefficients(params)
-    return reduced_model(params, region, kept=("z10", "z11"), bounds=bounds,
-                         dependent={"z5": {"z10": a2, "z11": a3}})
+    return reduced_model(
+        params,
+        region,
+        kept=("z10", "z11"),
+        bounds=bounds,
+        dependent={"z5": {"z10": a2, "z11": a3}},
+    )
 
 
-def trapezoid_model(params, region: Region = PAPER_REGION,
-                    bounds: ArrayLike | None = None) -> ReducedModel:
+def trapezoid_model(
+    params, region: Region = PAPER_REGION, bounds: ArrayLike | None = None
+) -> ReducedModel:
     """A 4-rule model whose (z10, z11) polytope hugs the reachable curve.
 
     On the arm, z5 = a3 z11 + a2 z10 and (z10, z11) lies on the convex curve
@@ -117,8 +159,8 @@ def trapezoid_model(params, region: Region = PAPER_REGION,
     z10hi = bounds[9, 1]
     D = a3 * (a1 - a3)
     k = 4 * D * a2**2
-    slope = k * z10hi / (2 * D * np.sqrt(1 + k * z10hi**2))   # dz11/dz10 at the end
-    base = z10hi - (z11hi - z11lo) / slope                   # half-width at z11,min
+    slope = k * z10hi / (2 * D * np.sqrt(1 + k * z10hi**2))  # dz11/dz10 at the end
+    base = z10hi - (z11hi - z11lo) / slope  # half-width at z11,min
     if not 0 < base < z11lo * np.sqrt(D) / a2:
         raise ValueError("trapezoid construction failed for these parameters")
 
@@ -139,13 +181,22 @@ def trapezoid_model(params, region: Region = PAPER_REGION,
         z[..., 4] = a3 * z[..., 10] + a2 * z[..., 9]
         return matrices(z)
 
-    model = sector_model(zeta, [[z11lo, z11hi], [-1.0, 1.0]], zeta_matrices,
-                         ("z11", "zeta"), region)
-    return attach_frozen_uncertainty(model, matrices=matrices, bounds=bounds,
-                                     names=PREMISE_NAMES, kept=PAPER_KEPT, exact=exact)
+    model = sector_model(
+        zeta, [[z11lo, z11hi], [-1.0, 1.0]], zeta_matrices, ("z11", "zeta"), region
+    )
+    return attach_frozen_uncertainty(
+        model,
+        matrices=matrices,
+        bounds=bounds,
+        names=PREMISE_NAMES,
+        kept=PAPER_KEPT,
+        exact=exact,
+    )
 
 
-def _slope_range(lo: float, hi: float, centre: float, n: int = 20001) -> tuple[float, float]:
+def _slope_range(
+    lo: float, hi: float, centre: float, n: int = 20001
+) -> tuple[float, float]:
     """[min, max] of sine_slope(v, centre) for v in [lo, hi] (grid, then Brent)."""
     return _refined_extremes(lambda v: dynamics.sine_slope(v, centre), lo, hi, n)
 
@@ -164,8 +215,10 @@ def _gravity_slopes(e: ArrayLike, xs: np.ndarray) -> np.ndarray:
     """(σ1, σ12): slopes of sin between q and q* for q1 and q1 + q2, shape (..., 2)."""
     e = np.asarray(e, float)
     q1, q2 = xs[0] + e[..., 0], xs[1] + e[..., 1]
-    return np.stack([dynamics.sine_slope(q1, xs[0]),
-                     dynamics.sine_slope(q1 + q2, xs[0] + xs[1])], -1)
+    return np.stack(
+        [dynamics.sine_slope(q1, xs[0]), dynamics.sine_slope(q1 + q2, xs[0] + xs[1])],
+        -1,
+    )
 
 
 def _shape_premise_ranges(region: Region, xs: np.ndarray) -> tuple:
@@ -173,11 +226,15 @@ def _shape_premise_ranges(region: Region, xs: np.ndarray) -> tuple:
     (e1lo, e1hi), (e2lo, e2hi) = region.box[0], region.box[1]
     cos_range = _refined_extremes(np.cos, xs[1] + e2lo, xs[1] + e2hi, 20001)
     s1 = _slope_range(xs[0] + e1lo, xs[0] + e1hi, xs[0])
-    s12 = _slope_range(xs[0] + xs[1] + e1lo + e2lo, xs[0] + xs[1] + e1hi + e2hi, xs[0] + xs[1])
+    s12 = _slope_range(
+        xs[0] + xs[1] + e1lo + e2lo, xs[0] + xs[1] + e1hi + e2hi, xs[0] + xs[1]
+    )
     return cos_range, s1, s12
 
 
-def gravity_model(params, region: Region, set_point: ArrayLike | None = None) -> ReducedModel:
+def gravity_model(
+    params, region: Region, set_point: ArrayLike | None = None
+) -> ReducedModel:
     """A 16-rule model that keeps the gravity torque as premises.
 
     The state is the error e = x − x* from a rest point x* = (q*, 0)
@@ -235,24 +292,30 @@ def gravity_model(params, region: Region, set_point: ArrayLike | None = None) ->
         z[..., 6] = a4 * g1 * (a3 * z11 + a2 * z10)
         return dynamics.state_matrices_from_premises(z, params)
 
-    model = sector_model(premises, bounds, matrices, ("cos q2", "z11", "sigma1", "sigma12"),
-                         region)
+    model = sector_model(
+        premises, bounds, matrices, ("cos q2", "z11", "sigma1", "sigma12"), region
+    )
     lower = model.B[:, 2:, :]
     if np.any(np.linalg.eigvalsh((lower + lower.transpose(0, 2, 1)) / 2)[:, 0] <= 0):
         raise ValueError("a vertex input block is not positive definite")
 
     def exact(e):
         return dynamics.state_matrices_from_premises(
-            dynamics.error_premise_variables(e, params, xs), params)
+            dynamics.error_premise_variables(e, params, xs), params
+        )
 
-    return attach_frozen_uncertainty(model, matrices=dynamics_matrices(params), bounds=full,
-                                     names=PREMISE_NAMES,
-                                     kept=("z1", "z2", "z5", "z6", "z7", "z10", "z11"),
-                                     exact=exact)
+    return attach_frozen_uncertainty(
+        model,
+        matrices=dynamics_matrices(params),
+        bounds=full,
+        names=PREMISE_NAMES,
+        kept=("z1", "z2", "z5", "z6", "z7", "z10", "z11"),
+        exact=exact,
+    )
 
 
 def dynamics_matrices(params):
-    """z -> (A(z), B(z)) of the arm."""
+    """Z -> (A(z), B(z)) of the arm."""
     return lambda z: dynamics.state_matrices_from_premises(z, params)
 
 
@@ -299,10 +362,20 @@ def descriptor_model(params, region: Region, set_point: ArrayLike | None = None)
         E[..., 3, 3] = a3
         return E, np.zeros(c.shape + (4, 1))
 
-    a_model = sector_model(lambda e: _gravity_slopes(e, xs), [s1, s12], a_matrices,
-                           ("sigma1", "sigma12"), region)
-    e_model = sector_model(lambda e: np.cos(xs[1] + np.asarray(e, float)[..., 1:2]),
-                           [cos_range], e_matrices, ("cos q2",), region)
+    a_model = sector_model(
+        lambda e: _gravity_slopes(e, xs),
+        [s1, s12],
+        a_matrices,
+        ("sigma1", "sigma12"),
+        region,
+    )
+    e_model = sector_model(
+        lambda e: np.cos(xs[1] + np.asarray(e, float)[..., 1:2]),
+        [cos_range],
+        e_matrices,
+        ("cos q2",),
+        region,
+    )
     # −C(q, q̇) q̇ = [[a2 w2, a2 (w1 + w2)], [−a2 w1, 0]] q̇, w = sin q2 · q̇.
     w1r = max(abs(sin_lo), abs(sin_hi)) * max(abs(v1lo), abs(v1hi))
     w2r = max(abs(sin_lo), abs(sin_hi)) * max(abs(v2lo), abs(v2hi))
@@ -310,5 +383,12 @@ def descriptor_model(params, region: Region, set_point: ArrayLike | None = None)
     dA[0, 2, 3], dA[0, 3, 2] = a2, -a2
     dA[1, 2, 2], dA[1, 2, 3] = a2, a2
     unc = frozen_premise_uncertainty(dA, [w1r, w2r], ("w1", "w2"))
-    return DescriptorModel(e_model.A, a_model.A, a_model.B, a_model.memberships,
-                           e_model.memberships, region, unc)
+    return DescriptorModel(
+        e_model.A,
+        a_model.A,
+        a_model.B,
+        a_model.memberships,
+        e_model.memberships,
+        region,
+        unc,
+    )

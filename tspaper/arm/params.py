@@ -118,7 +118,10 @@ class RobotParams:
         return _lumped(self)
 
     # Lumped coefficients of eq. (2); see :func:`lumped_coefficients`.
-    a1 = property(lambda self: lumped_coefficients(self)[0], doc="m1 r1² + I1 + m2 L1² + m2 r2² + I2.")
+    a1 = property(
+        lambda self: lumped_coefficients(self)[0],
+        doc="m1 r1² + I1 + m2 L1² + m2 r2² + I2.",
+    )
     a2 = property(lambda self: lumped_coefficients(self)[1], doc="m2 L1 r2.")
     a3 = property(lambda self: lumped_coefficients(self)[2], doc="m2 r2² + I2.")
     a4 = property(lambda self: lumped_coefficients(self)[3], doc="(m1 r1 + m2 L1) g.")
@@ -133,13 +136,22 @@ class RobotParams:
         """
         return self.a3 * (self.a1 - self.a3) - self.a2**2
 
-    def replace(self, **changes: float) -> "RobotParams":
+    def replace(self, **changes: float) -> RobotParams:
         """Return a copy with some fields changed (validated again)."""
         return replace(self, **changes)
 
 
 #: The paper's section 5 values; k1, k2 are our choice (:data:`K_DEFAULT`).
 PAPER_PARAMS = RobotParams(
-    m1=15.0, m2=9.0, L1=0.5, L2=0.5, r1=0.25, r2=0.25, I1=0.3130, I2=0.1878,
-    k1=K_DEFAULT, k2=K_DEFAULT, g=9.81,
+    m1=15.0,
+    m2=9.0,
+    L1=0.5,
+    L2=0.5,
+    r1=0.25,
+    r2=0.25,
+    I1=0.3130,
+    I2=0.1878,
+    k1=K_DEFAULT,
+    k2=K_DEFAULT,
+    g=9.81,
 )

@@ -10,9 +10,18 @@ import numpy as np
 
 from .kinematics import elbow_position, tip_position
 
-__all__ = ["draw_arm", "ellipse_projection", "animate_arms", "figure_path", "figure_rmse",
-           "figure_joints", "paper_figures", "JOINT_FIGURES", "figure_frontiers",
-           "figure_monte_carlo"]
+__all__ = [
+    "draw_arm",
+    "ellipse_projection",
+    "animate_arms",
+    "figure_path",
+    "figure_rmse",
+    "figure_joints",
+    "paper_figures",
+    "JOINT_FIGURES",
+    "figure_frontiers",
+    "figure_monte_carlo",
+]
 
 
 def draw_arm(ax, q, params, *, color="C0", label=None, frame=True):
@@ -23,8 +32,16 @@ def draw_arm(ax, q, params, *, color="C0", label=None, frame=True):
     """
     q = np.asarray(q, dtype=float)
     pts = np.array([[0.0, 0.0], elbow_position(q, params), tip_position(q, params)])
-    (line,) = ax.plot(pts[:, 0], pts[:, 1], "-o", color=color, lw=4, ms=8, label=label,
-                      solid_capstyle="round")
+    (line,) = ax.plot(
+        pts[:, 0],
+        pts[:, 1],
+        "-o",
+        color=color,
+        lw=4,
+        ms=8,
+        label=label,
+        solid_capstyle="round",
+    )
     if frame:
         reach = params.L1 + params.L2
         ax.axhline(0, color="0.8", lw=0.8)
@@ -82,7 +99,9 @@ def animate_arms(results: dict, params, path_xy, frames: int = 60, dpi: int = 60
         k = idx[f]
         for arm, trace, name in zip(lines, traces, names):
             q = results[name].x[k, :2]
-            pts = np.array([[0.0, 0.0], elbow_position(q, params), tip_position(q, params)])
+            pts = np.array(
+                [[0.0, 0.0], elbow_position(q, params), tip_position(q, params)]
+            )
             arm.set_data(pts[:, 0], pts[:, 1])
             trace.set_data(tips[name][: k + 1, 0], tips[name][: k + 1, 1])
         return lines + traces
@@ -118,14 +137,27 @@ def figure_rmse(runs: dict, published: dict):
     names = list(runs)
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.4))
     width = 0.8 / (len(names) + 1)
-    for ax, keys, unit, title in ((axes[0], ("q1", "q2"), "rad", "Fig. 3: joint angles"),
-                                  (axes[1], ("dq1", "dq2"), "rad/s", "Fig. 4: joint velocities")):
+    for ax, keys, unit, title in (
+        (axes[0], ("q1", "q2"), "rad", "Fig. 3: joint angles"),
+        (axes[1], ("dq1", "dq2"), "rad/s", "Fig. 4: joint velocities"),
+    ):
         for j, k in enumerate(keys):
-            ax.bar(j - 0.4 + width / 2, published["ts"][k], width, color="k", alpha=0.35,
-                   label="paper T-S" if j == 0 else None)
+            ax.bar(
+                j - 0.4 + width / 2,
+                published["ts"][k],
+                width,
+                color="k",
+                alpha=0.35,
+                label="paper T-S" if j == 0 else None,
+            )
             for i, n in enumerate(names):
-                ax.bar(j - 0.4 + width * (i + 1.5), runs[n].rmse[k], width, color=f"C{i}",
-                       label=n if j == 0 else None)
+                ax.bar(
+                    j - 0.4 + width * (i + 1.5),
+                    runs[n].rmse[k],
+                    width,
+                    color=f"C{i}",
+                    label=n if j == 0 else None,
+                )
         ax.set_xticks([0, 1], keys)
         ax.set_yscale("log")
         ax.set_ylabel(f"RMSE ({unit})")
@@ -183,8 +215,10 @@ def figure_frontiers(fc, families=None):
 
     names = list(fc.frontiers) if families is None else list(families)
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.2), sharey=True)
-    for ax, kind, xlabel in ((axes[0], "corrective_effort", r"$\int\|u-\tau_d\|^2 dt$ (N² m² s)"),
-                             (axes[1], "peak_torque", r"peak $|u_i|$ (N m)")):
+    for ax, kind, xlabel in (
+        (axes[0], "corrective_effort", r"$\int\|u-\tau_d\|^2 dt$ (N² m² s)"),
+        (axes[1], "peak_torque", r"peak $|u_i|$ (N m)"),
+    ):
         for c, n in enumerate(names):
             fr = fc.frontiers[n]
             color = f"C{c}"
@@ -199,7 +233,9 @@ def figure_frontiers(fc, families=None):
         ax.set_xlabel(xlabel)
         ax.grid(True, which="both", alpha=0.3)
     axes[0].axvline(fc.level, color="k", ls="--", lw=1)
-    axes[0].set_ylabel(r"tracking error $\sqrt{\mathrm{RMSE}_{q_1}^2+\mathrm{RMSE}_{q_2}^2}$ (rad)")
+    axes[0].set_ylabel(
+        r"tracking error $\sqrt{\mathrm{RMSE}_{q_1}^2+\mathrm{RMSE}_{q_2}^2}$ (rad)"
+    )
     axes[1].legend(fontsize=8, loc="upper right")
     fig.tight_layout()
     return fig
@@ -218,15 +254,21 @@ def figure_monte_carlo(mc):
 
     conds = list(mc)
     names = list(mc[conds[0]])
-    fig, axes = plt.subplots(len(conds), 2, figsize=(10, 2.4 * len(conds)), sharex=True,
-                             squeeze=False)
+    fig, axes = plt.subplots(
+        len(conds), 2, figsize=(10, 2.4 * len(conds)), sharex=True, squeeze=False
+    )
     for row, cond in enumerate(conds):
-        for col, (label, get) in enumerate((
+        for col, (label, get) in enumerate(
+            (
                 ("tracking error (rad)", lambda r: tracking_error(r.rmse)),
-                ("peak |u_i| (N m)", lambda r: r.peak_torque))):
+                ("peak |u_i| (N m)", lambda r: r.peak_torque),
+            )
+        ):
             ax = axes[row, col]
-            data = [np.log10(v[np.isfinite(v)]) if np.isfinite(v).any() else [np.nan]
-                    for v in (get(mc[cond][n]) for n in names)]
+            data = [
+                np.log10(v[np.isfinite(v)]) if np.isfinite(v).any() else [np.nan]
+                for v in (get(mc[cond][n]) for n in names)
+            ]
             ax.violinplot(data, showmedians=True)
             ax.set_ylabel(f"log10 {label}", fontsize=8)
             ax.set_title(cond, fontsize=9, loc="left")

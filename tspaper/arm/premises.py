@@ -7,7 +7,7 @@ Holds :data:`PAPER_REGION`, :func:`premise_bounds` (by analysis) and
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -18,7 +18,13 @@ from . import dynamics
 from .dynamics import PREMISE_NAMES
 from .params import lumped_coefficients
 
-__all__ = ["PAPER_REGION", "PREMISE_NAMES", "premise_bounds", "sinc_range", "premise_index"]
+__all__ = [
+    "PAPER_REGION",
+    "PREMISE_NAMES",
+    "premise_bounds",
+    "sinc_range",
+    "premise_index",
+]
 
 #: The paper's section 4 workspace. We read the OCR's "|q1| <= w0" as pi.
 PAPER_REGION = Region.symmetric([np.pi, np.pi, 15.0, 15.0], name="paper")
@@ -37,7 +43,11 @@ def _tan_roots(limit: float) -> NDArray:
     roots = []
     k = 1
     while k * np.pi < limit:
-        roots.append(brentq(lambda v: np.tan(v) - v, k * np.pi + 1e-9, k * np.pi + np.pi / 2 - 1e-9))
+        roots.append(
+            brentq(
+                lambda v: np.tan(v) - v, k * np.pi + 1e-9, k * np.pi + np.pi / 2 - 1e-9
+            )
+        )
         k += 1
     return np.array(roots)
 
@@ -77,20 +87,23 @@ def _q2_profiles(q2: NDArray, params) -> dict[str, NDArray]:
     m11, m12 = a1 + 2 * a2 * c, a3 + a2 * c
     z11 = 1.0 / (m11 * a3 - m12 * m12)
     return {
-        "z11": z11, "z10": c * z11, "z5": m12 * z11,
-        "g1": a5 * (m12 - a3) * z11,          # z1 = g1 · sinc(q1 + q2)
-        "g2": -a3 * a4 * z11,                 # z2 = g2 · sinc(q1)
-        "g3": a2 * s * m12 * z11,             # z3 = g3 · dq1
-        "g4": a2 * s * a3 * z11,              # z4 = g4 · dq2
-        "g6": a5 * (m12 - m11) * z11,         # z6 = g6 · sinc(q1 + q2)
-        "g7": a4 * m12 * z11,                 # z7 = g7 · sinc(q1)
-        "g8": -m11 * a2 * s * z11,            # z8 = g8 · dq1
-        "g9": a2 * s * m12 * z11,             # z9 = g9 · dq2
+        "z11": z11,
+        "z10": c * z11,
+        "z5": m12 * z11,
+        "g1": a5 * (m12 - a3) * z11,  # z1 = g1 · sinc(q1 + q2)
+        "g2": -a3 * a4 * z11,  # z2 = g2 · sinc(q1)
+        "g3": a2 * s * m12 * z11,  # z3 = g3 · dq1
+        "g4": a2 * s * a3 * z11,  # z4 = g4 · dq2
+        "g6": a5 * (m12 - m11) * z11,  # z6 = g6 · sinc(q1 + q2)
+        "g7": a4 * m12 * z11,  # z7 = g7 · sinc(q1)
+        "g8": -m11 * a2 * s * z11,  # z8 = g8 · dq1
+        "g9": a2 * s * m12 * z11,  # z9 = g9 · dq2
     }
 
 
-def _refined_extremes(fun: Callable[[NDArray], NDArray], lo: float, hi: float,
-                      n: int) -> tuple[float, float]:
+def _refined_extremes(
+    fun: Callable[[NDArray], NDArray], lo: float, hi: float, n: int
+) -> tuple[float, float]:
     """Min and max of a 1-D function: dense grid, then bounded Brent search."""
     if hi == lo:
         v = float(fun(np.array([lo]))[0])
@@ -103,9 +116,12 @@ def _refined_extremes(fun: Callable[[NDArray], NDArray], lo: float, hi: float,
         best = sign * f[k]
         a, b = t[max(k - 1, 0)], t[min(k + 1, n - 1)]
         if b > a:
-            res = minimize_scalar(lambda v: sign * float(fun(np.array([v]))[0]),
-                                  bounds=(a, b), method="bounded",
-                                  options={"xatol": 1e-12})
+            res = minimize_scalar(
+                lambda v: sign * float(fun(np.array([v]))[0]),
+                bounds=(a, b),
+                method="bounded",
+                options={"xatol": 1e-12},
+            )
             best = min(best, res.fun)
         out.append(sign * best)
     return out[0], out[1]
@@ -136,6 +152,7 @@ def premise_bounds(params, region: Region = PAPER_REGION, n: int = 20001) -> NDA
             g = _q2_profiles(q2, params)[name]
             r = sinc_range(q1lo + q2, q1hi + q2)
             return _product_range((g, g), r)[pick]
+
         return fun
 
     out = np.empty((11, 2))
@@ -143,8 +160,14 @@ def premise_bounds(params, region: Region = PAPER_REGION, n: int = 20001) -> NDA
         out[k] = ext(prof(name))
     for k, name in ((0, "g1"), (5, "g6")):
         out[k] = (ext(times_sinc12(name, 0))[0], ext(times_sinc12(name, 1))[1])
-    for k, name, other in ((1, "g2", s1), (6, "g7", s1), (2, "g3", v1),
-                           (3, "g4", v2), (7, "g8", v1), (8, "g9", v2)):
+    for k, name, other in (
+        (1, "g2", s1),
+        (6, "g7", s1),
+        (2, "g3", v1),
+        (3, "g4", v2),
+        (7, "g8", v1),
+        (8, "g9", v2),
+    ):
         g = ext(prof(name))
         out[k] = _product_range(g, tuple(other))
     return out

@@ -10,8 +10,8 @@ stick–slip friction, is integrated by fixed-step RK4. Controllers are in
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -22,8 +22,18 @@ from .friction import DEFAULT_FRICTION, NO_FRICTION, Stribeck
 from .params import PAPER_PARAMS
 from .trajectory import DEFAULT_PATH, LPath
 
-__all__ = ["Response", "regulate", "regulate_sampled", "SimResult", "SensorNoise", "simulate",
-           "compare", "rk4_step", "RATE", "SUBSTEPS"]
+__all__ = [
+    "Response",
+    "regulate",
+    "regulate_sampled",
+    "SimResult",
+    "SensorNoise",
+    "simulate",
+    "compare",
+    "rk4_step",
+    "RATE",
+    "SUBSTEPS",
+]
 
 #: Controller sampling rate (Hz) and RK4 plant steps per sample.
 RATE = 1000.0
@@ -39,8 +49,14 @@ class Response:
     u: NDArray
 
 
-def regulate(control: Callable[[NDArray], NDArray], x0: ArrayLike, t_final: float,
-             params, n: int = 401, rtol: float = 1e-9) -> Response:
+def regulate(
+    control: Callable[[NDArray], NDArray],
+    x0: ArrayLike,
+    t_final: float,
+    params,
+    n: int = 401,
+    rtol: float = 1e-9,
+) -> Response:
     """Integrate x' = f(x, control(x)) from ``x0`` (continuous feedback).
 
     LSODA switches to a stiff method when needed: high-gain LMI designs put a
@@ -52,19 +68,33 @@ def regulate(control: Callable[[NDArray], NDArray], x0: ArrayLike, t_final: floa
         If the integrator fails, or the state becomes non-finite.
     """
     t = np.linspace(0.0, t_final, n)
-    sol = solve_ivp(lambda _, x: dynamics.forward_dynamics(x, control(x), params),
-                    (0.0, t_final), np.asarray(x0, float), method="LSODA",
-                    rtol=rtol, atol=rtol, t_eval=t)
+    sol = solve_ivp(
+        lambda _, x: dynamics.forward_dynamics(x, control(x), params),
+        (0.0, t_final),
+        np.asarray(x0, float),
+        method="LSODA",
+        rtol=rtol,
+        atol=rtol,
+        t_eval=t,
+    )
     if not sol.success or not np.all(np.isfinite(sol.y)):
         raise RuntimeError(f"closed-loop integration failed: {sol.message}")
     x = sol.y.T
     return Response(sol.t, x, np.array([control(xi) for xi in x]))
 
 
-def regulate_sampled(control: Callable[[NDArray], NDArray], x0: ArrayLike, t_final: float,
-                     params, *, rate: float = RATE, torque_limit: ArrayLike | None = None,
-                     offset: ArrayLike | None = None, friction: Stribeck | None = None,
-                     substeps: int = 4) -> Response:
+def regulate_sampled(
+    control: Callable[[NDArray], NDArray],
+    x0: ArrayLike,
+    t_final: float,
+    params,
+    *,
+    rate: float = RATE,
+    torque_limit: ArrayLike | None = None,
+    offset: ArrayLike | None = None,
+    friction: Stribeck | None = None,
+    substeps: int = 4,
+) -> Response:
     """Digital state feedback: sample, hold with zero order, saturate, integrate.
 
     At each sample the torque is ``clip(offset + control(x), −limit, limit)``
@@ -172,7 +202,9 @@ class SimResult:
         return self.x - self.x_d
 
 
-def rk4_step(x, tau1, tau2, h, coeffs, k1, k2, xp=dynamics.MATH_BACKEND, conf=None) -> tuple:
+def rk4_step(
+    x, tau1, tau2, h, coeffs, k1, k2, xp=dynamics.MATH_BACKEND, conf=None
+) -> tuple:
     """One RK4 step of the arm with the torques held.
 
     ``x = (q1, q2, dq1, dq2)`` holds floats (a single run) or arrays (a batch,
@@ -192,16 +224,21 @@ def rk4_step(x, tau1, tau2, h, coeffs, k1, k2, xp=dynamics.MATH_BACKEND, conf=No
     s1, s2 = w1 + h * k3c, w2 + h * k3d
     k4c, k4d = f(q1 + h * u1, q2 + h * u2, s1, s2, tau1, tau2, coeffs, k1, k2, xp)
     h6 = h / 6
-    return (q1 + h6 * (w1 + 2 * v1 + 2 * u1 + s1), q2 + h6 * (w2 + 2 * v2 + 2 * u2 + s2),
-            w1 + h6 * (k1c + 2 * k2c + 2 * k3c + k4c), w2 + h6 * (k1d + 2 * k2d + 2 * k3d + k4d))
+    return (
+        q1 + h6 * (w1 + 2 * v1 + 2 * u1 + s1),
+        q2 + h6 * (w2 + 2 * v2 + 2 * u2 + s2),
+        w1 + h6 * (k1c + 2 * k2c + 2 * k3c + k4c),
+        w2 + h6 * (k1d + 2 * k2d + 2 * k3d + k4d),
+    )
 
 
 def _friction(x, tau1, tau2, friction: Stribeck, p):
     """Friction torques and stuck flags at state x (floats)."""
     h1, h2, m11, m12, m22 = dynamics.bias_and_mass(*x, p.coefficients, p.k1, p.k2)
     det = m11 * m22 - m12 * m12
-    return friction.torques(x[2], x[3], tau1 - h1, tau2 - h2,
-                            (m22 / det, -m12 / det, m11 / det))
+    return friction.torques(
+        x[2], x[3], tau1 - h1, tau2 - h2, (m22 / det, -m12 / det, m11 / det)
+    )
 
 
 def _step(x, tau1, tau2, friction, p, h):
@@ -211,17 +248,26 @@ def _step(x, tau1, tau2, friction, p, h):
     if friction.active:
         tf1, tf2, st1, st2 = _friction(x, tau1, tau2, friction, p)
         if st1 or st2:
-            x = [0.0 if st1 and i == 2 else 0.0 if st2 and i == 3 else v
-                 for i, v in enumerate(x)]
+            x = [
+                0.0 if st1 and i == 2 else 0.0 if st2 and i == 3 else v
+                for i, v in enumerate(x)
+            ]
     x = rk4_step(x, tau1 - tf1, tau2 - tf2, h, p.coefficients, p.k1, p.k2)
     return x, tf1, tf2, st1, st2
 
 
-def simulate(controller, *, params=PAPER_PARAMS, path: LPath = DEFAULT_PATH,
-             friction: Stribeck = DEFAULT_FRICTION, rate: float = RATE,
-             substeps: int = SUBSTEPS, region=None,
-             torque_limit: ArrayLike | None = None,
-             noise: SensorNoise | None = None) -> SimResult:
+def simulate(
+    controller,
+    *,
+    params=PAPER_PARAMS,
+    path: LPath = DEFAULT_PATH,
+    friction: Stribeck = DEFAULT_FRICTION,
+    rate: float = RATE,
+    substeps: int = SUBSTEPS,
+    region=None,
+    torque_limit: ArrayLike | None = None,
+    noise: SensorNoise | None = None,
+) -> SimResult:
     """Run ``controller`` on the arm along ``path`` (sampled data, ZOH).
 
     Parameters
@@ -273,7 +319,9 @@ def simulate(controller, *, params=PAPER_PARAMS, path: LPath = DEFAULT_PATH,
     draw = None if noise is None else noise.stream(1)
     for k in range(n):
         X[k] = x
-        u = np.reshape(controller(k, X[k] if draw is None else X[k] + draw()[0], ref, dt), 2)
+        u = np.reshape(
+            controller(k, X[k] if draw is None else X[k] + draw()[0], ref, dt), 2
+        )
         if lim is not None:
             u = np.clip(u, -lim, lim)
         U[k] = u
@@ -286,25 +334,55 @@ def simulate(controller, *, params=PAPER_PARAMS, path: LPath = DEFAULT_PATH,
                 TF[k] = tf1, tf2
                 ST[k] = st1, st2
         if not all(math.isfinite(v) for v in x):
-            raise RuntimeError(f"{getattr(controller, 'name', 'controller')}: state became "
-                               f"non-finite at t = {t[k]:.3f} s (unstable closed loop)")
+            raise RuntimeError(
+                f"{getattr(controller, 'name', 'controller')}: state became "
+                f"non-finite at t = {t[k]:.3f} s (unstable closed loop)"
+            )
     err = X - xd
-    rmse = dict(zip(("q1", "q2", "dq1", "dq2"), np.sqrt(np.mean(err**2, axis=0)).tolist()))
+    rmse = dict(
+        zip(("q1", "q2", "dq1", "dq2"), np.sqrt(np.mean(err**2, axis=0)).tolist())
+    )
     left = bool(region is not None and not np.all(region.contains(X)))
     du = U - dynamics.inverse_dynamics(ref.q, ref.dq, ref.ddq, params)
-    return SimResult(t, X, xd, U, TF, ST, rmse, float(np.abs(U).max()),
-                     float(np.sum(np.sum(U**2, 1)[:-1]) * dt),
-                     float(np.sum(np.sum(du**2, 1)[:-1]) * dt), left,
-                     getattr(controller, "name", "controller"))
+    return SimResult(
+        t,
+        X,
+        xd,
+        U,
+        TF,
+        ST,
+        rmse,
+        float(np.abs(U).max()),
+        float(np.sum(np.sum(U**2, 1)[:-1]) * dt),
+        float(np.sum(np.sum(du**2, 1)[:-1]) * dt),
+        left,
+        getattr(controller, "name", "controller"),
+    )
 
 
-def compare(controllers: dict, *, params=PAPER_PARAMS, path: LPath = DEFAULT_PATH,
-            friction: Stribeck = DEFAULT_FRICTION, rate: float = RATE,
-            substeps: int = SUBSTEPS, region=None) -> dict[str, SimResult]:
+def compare(
+    controllers: dict,
+    *,
+    params=PAPER_PARAMS,
+    path: LPath = DEFAULT_PATH,
+    friction: Stribeck = DEFAULT_FRICTION,
+    rate: float = RATE,
+    substeps: int = SUBSTEPS,
+    region=None,
+) -> dict[str, SimResult]:
     """Run every controller on the same plant, path, friction and sampling.
 
     ``controllers`` maps names to factories (a fresh controller per run).
     """
-    return {name: simulate(make(), params=params, path=path, friction=friction, rate=rate,
-                           substeps=substeps, region=region)
-            for name, make in controllers.items()}
+    return {
+        name: simulate(
+            make(),
+            params=params,
+            path=path,
+            friction=friction,
+            rate=rate,
+            substeps=substeps,
+            region=region,
+        )
+        for name, make in controllers.items()
+    }

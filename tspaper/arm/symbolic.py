@@ -10,7 +10,7 @@ at import time; the heavy calls are cached.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 from types import SimpleNamespace
 
 import sympy as sp
@@ -38,11 +38,16 @@ __all__ = [
 ]
 
 _names = "m1 m2 L1 L2 r1 r2 I1 I2 k1 k2 g"
-SYMBOLS = SimpleNamespace(**dict(zip(_names.split(), sp.symbols(_names, positive=True))))
+SYMBOLS = SimpleNamespace(
+    **dict(zip(_names.split(), sp.symbols(_names, positive=True)))
+)
 SYMBOLS.t = sp.Symbol("t", real=True)
-SYMBOLS.q1, SYMBOLS.q2, SYMBOLS.dq1, SYMBOLS.dq2 = sp.symbols("q1 q2 dq1 dq2", real=True)
+SYMBOLS.q1, SYMBOLS.q2, SYMBOLS.dq1, SYMBOLS.dq2 = sp.symbols(
+    "q1 q2 dq1 dq2", real=True
+)
 SYMBOLS.ddq1, SYMBOLS.ddq2, SYMBOLS.tau1, SYMBOLS.tau2 = sp.symbols(
-    "ddq1 ddq2 tau1 tau2", real=True)
+    "ddq1 ddq2 tau1 tau2", real=True
+)
 SYMBOLS.z = sp.symbols("z1:12", real=True)
 
 SYMPY_BACKEND = SimpleNamespace(sin=sp.sin, cos=sp.cos, sinc=lambda v: sp.sin(v) / v)
@@ -95,7 +100,7 @@ class SymbolicModel:
         return sp.Matrix([S.dq1, S.dq2, acc[0], acc[1]])
 
 
-@lru_cache(maxsize=None)
+@cache
 def derive() -> SymbolicModel:
     """Derive the arm's equations of motion by Euler–Lagrange.
 
@@ -107,23 +112,33 @@ def derive() -> SymbolicModel:
     t = S.t
     q1, q2 = sp.Function("q1")(t), sp.Function("q2")(t)
     com1 = sp.Matrix([S.r1 * sp.sin(q1), S.r1 * sp.cos(q1)])
-    com2 = sp.Matrix([S.L1 * sp.sin(q1) + S.r2 * sp.sin(q1 + q2),
-                      S.L1 * sp.cos(q1) + S.r2 * sp.cos(q1 + q2)])
+    com2 = sp.Matrix(
+        [
+            S.L1 * sp.sin(q1) + S.r2 * sp.sin(q1 + q2),
+            S.L1 * sp.cos(q1) + S.r2 * sp.cos(q1 + q2),
+        ]
+    )
     v1, v2 = com1.diff(t), com2.diff(t)
     w1, w2 = q1.diff(t), q1.diff(t) + q2.diff(t)
     kinetic = (S.m1 * v1.dot(v1) + S.I1 * w1**2 + S.m2 * v2.dot(v2) + S.I2 * w2**2) / 2
     potential = -S.g * (S.m1 * com1[1] + S.m2 * com2[1])  # y points down
-    rayleigh = (S.k1 * q1.diff(t)**2 + S.k2 * q2.diff(t)**2) / 2
+    rayleigh = (S.k1 * q1.diff(t) ** 2 + S.k2 * q2.diff(t) ** 2) / 2
     lagrangian = kinetic - potential
 
     tau = []
     for qi in (q1, q2):
         dqi = qi.diff(t)
-        tau.append(lagrangian.diff(dqi).diff(t) - lagrangian.diff(qi) + rayleigh.diff(dqi))
+        tau.append(
+            lagrangian.diff(dqi).diff(t) - lagrangian.diff(qi) + rayleigh.diff(dqi)
+        )
 
     # Replace functions of t by plain symbols: second derivatives first.
-    subs = {q1.diff(t, 2): S.ddq1, q2.diff(t, 2): S.ddq2,
-            q1.diff(t): S.dq1, q2.diff(t): S.dq2}
+    subs = {
+        q1.diff(t, 2): S.ddq1,
+        q2.diff(t, 2): S.ddq2,
+        q1.diff(t): S.dq1,
+        q2.diff(t): S.dq2,
+    }
     plain = {q1: S.q1, q2: S.q2}
 
     def to_symbols(e):
@@ -138,13 +153,17 @@ def derive() -> SymbolicModel:
     viscous = sp.Matrix([S.k1 * S.dq1, S.k2 * S.dq2])
     h = sp.simplify(sp.expand(rest - G - viscous))
     return SymbolicModel(
-        M=M, h=h, viscous=viscous, G=G,
-        kinetic=to_symbols(kinetic), potential=to_symbols(potential),
+        M=M,
+        h=h,
+        viscous=viscous,
+        G=G,
+        kinetic=to_symbols(kinetic),
+        potential=to_symbols(potential),
         com=(com1.subs(plain), com2.subs(plain)),
     )
 
 
-@lru_cache(maxsize=None)
+@cache
 def derive_with_mechanics() -> tuple[sp.Matrix, sp.Matrix]:
     """M(q) and the forcing τ − h − K q̇ − G from ``sympy.physics.mechanics``.
 
@@ -171,7 +190,7 @@ def derive_with_mechanics() -> tuple[sp.Matrix, sp.Matrix]:
     B.set_ang_vel(A, dq2 * A.z)
     O = me.Point("O")
     O.set_vel(N, 0)
-    C1 = O.locatenew("C1", -S.r1 * A.y)          # links hang along -y at q = 0
+    C1 = O.locatenew("C1", -S.r1 * A.y)  # links hang along -y at q = 0
     E = O.locatenew("E", -S.L1 * A.y)
     C2 = E.locatenew("C2", -S.r2 * B.y)
     for P in (C1, E, C2):
@@ -181,7 +200,7 @@ def derive_with_mechanics() -> tuple[sp.Matrix, sp.Matrix]:
     for body in (link1, link2):
         body.potential_energy = body.mass * S.g * body.masscenter.pos_from(O).dot(N.y)
     L = me.Lagrangian(N, link1, link2)
-    t1, t2 = S.tau1 - S.k1 * dq1, S.tau2 - S.k2 * dq2      # joint torques net of viscous
+    t1, t2 = S.tau1 - S.k1 * dq1, S.tau2 - S.k2 * dq2  # joint torques net of viscous
     loads = [(A, (t1 - t2) * N.z), (B, t2 * N.z)]
     lm = me.LagrangesMethod(L, [q1, q2], forcelist=loads, frame=N)
     lm.form_lagranges_equations()
@@ -205,11 +224,21 @@ def paper_eq2() -> sp.Matrix:
     a1, a2, a3, a4, a5 = lumped_coefficients(S)
     c, s = sp.cos(S.q2), sp.sin(S.q2)
     q12 = S.q1 + S.q2
-    tau1 = ((a1 + 2 * a2 * c) * S.ddq1 + (a3 + a2 * c) * S.ddq2
-            + (S.k1 - 2 * a2 * S.dq2 * s) * S.dq1 - a2 * S.dq2 * s * S.dq2
-            + a4 * sp.sin(S.q1) + a5 * sp.sin(q12))
-    tau2 = ((a3 + a2 * c) * S.ddq1 + a3 * S.ddq2
-            + a2 * S.dq1 * s * S.dq1 + S.k2 * S.dq2 + a5 * sp.sin(q12))
+    tau1 = (
+        (a1 + 2 * a2 * c) * S.ddq1
+        + (a3 + a2 * c) * S.ddq2
+        + (S.k1 - 2 * a2 * S.dq2 * s) * S.dq1
+        - a2 * S.dq2 * s * S.dq2
+        + a4 * sp.sin(S.q1)
+        + a5 * sp.sin(q12)
+    )
+    tau2 = (
+        (a3 + a2 * c) * S.ddq1
+        + a3 * S.ddq2
+        + a2 * S.dq1 * s * S.dq1
+        + S.k2 * S.dq2
+        + a5 * sp.sin(q12)
+    )
     return sp.Matrix([tau1, tau2])
 
 
@@ -220,7 +249,11 @@ def premise_expressions(sinc=None) -> list[sp.Expr]:
     ``sympy.sinc`` keeps it whole, so that lambdified code is finite at 0.
     """
     S = SYMBOLS
-    backend = SYMPY_BACKEND if sinc is None else SimpleNamespace(sin=sp.sin, cos=sp.cos, sinc=sinc)
+    backend = (
+        SYMPY_BACKEND
+        if sinc is None
+        else SimpleNamespace(sin=sp.sin, cos=sp.cos, sinc=sinc)
+    )
     return dynamics._premise_list(S.q1, S.q2, S.dq1, S.dq2, S, backend)
 
 
@@ -256,11 +289,25 @@ def _residual_is_zero(residual: sp.Matrix) -> bool:
 
 
 #: A generic point (exact rationals) where a non-identity is exhibited.
-WITNESS = {"q1": sp.Rational(3, 10), "q2": sp.Rational(-6, 5), "dq1": 2, "dq2": sp.Rational(1, 2),
-           "tau1": 1, "tau2": -2, "m1": 15, "m2": 9, "L1": sp.Rational(1, 2),
-           "L2": sp.Rational(1, 2), "r1": sp.Rational(1, 4), "r2": sp.Rational(1, 4),
-           "I1": sp.Rational(313, 1000), "I2": sp.Rational(1878, 10000),
-           "k1": 1, "k2": 1, "g": sp.Rational(981, 100)}
+WITNESS = {
+    "q1": sp.Rational(3, 10),
+    "q2": sp.Rational(-6, 5),
+    "dq1": 2,
+    "dq2": sp.Rational(1, 2),
+    "tau1": 1,
+    "tau2": -2,
+    "m1": 15,
+    "m2": 9,
+    "L1": sp.Rational(1, 2),
+    "L2": sp.Rational(1, 2),
+    "r1": sp.Rational(1, 4),
+    "r2": sp.Rational(1, 4),
+    "I1": sp.Rational(313, 1000),
+    "I2": sp.Rational(1878, 10000),
+    "k1": 1,
+    "k2": 1,
+    "g": sp.Rational(981, 100),
+}
 
 
 def witness_value(residual: sp.Matrix, digits: int = 30) -> float:
@@ -291,22 +338,39 @@ def printed_premise_variants(sinc=None) -> dict[str, dict[str, sp.Expr]]:
     # The OCR prints "(a3 + 2 cos q2)" where the mass matrix has a3 + a2 cos q2.
     z11_two = 1 / ((a1 + 2 * a2 * c) * a3 - (a3 + a2 * c) * (a3 + 2 * c))
     return {
-        "z3": {"printed": -a2 * S.dq1 * s * (a3 + a2 * c) * z11, "corrected": z[2],
-               "why": "sign: with the printed minus, A33 = z3 + 2 z4 − a3 k1 z11 "
-                      "has the centrifugal term of −M⁻¹C with the wrong sign"},
-        "z8": {"printed": (a1 + 2 * a2 * c) * a2 * S.dq1 * s * z11, "corrected": z[7],
-               "why": "sign: A43 = z8 − 2 z9 + … needs z8 = −(a1 + 2 a2 cos q2) "
-                      "a2 dq1 sin q2 z11; the printed plus flips the centrifugal term"},
-        "z6": {"printed": (a5 * s12 * (a3 + 2 * c) - (a1 + 2 * a2 * c) * a5 * s12) * z11,
-               "corrected": z[5],
-               "why": "OCR reads '2 cos q2' for 'a2 cos q2' (M12 = a3 + a2 cos q2)"},
-        "z7": {"printed": a4 * s1 * (a3 + 2 * c) * z11, "corrected": z[6],
-               "why": "OCR reads '2 cos q2' for 'a2 cos q2' (M12 = a3 + a2 cos q2)"},
-        "z9": {"printed": a2 * S.dq2 * s * (a3 + 2 * c) * z11, "corrected": z[8],
-               "why": "OCR reads '2 cos q2' for 'a2 cos q2' (M12 = a3 + a2 cos q2)"},
-        "z11": {"printed": z11_two, "corrected": z11,
-                "why": "OCR reads '2 cos q2' for 'a2 cos q2': the printed "
-                       "denominator is not det M and vanishes inside the workspace"},
+        "z3": {
+            "printed": -a2 * S.dq1 * s * (a3 + a2 * c) * z11,
+            "corrected": z[2],
+            "why": "sign: with the printed minus, A33 = z3 + 2 z4 − a3 k1 z11 "
+            "has the centrifugal term of −M⁻¹C with the wrong sign",
+        },
+        "z8": {
+            "printed": (a1 + 2 * a2 * c) * a2 * S.dq1 * s * z11,
+            "corrected": z[7],
+            "why": "sign: A43 = z8 − 2 z9 + … needs z8 = −(a1 + 2 a2 cos q2) "
+            "a2 dq1 sin q2 z11; the printed plus flips the centrifugal term",
+        },
+        "z6": {
+            "printed": (a5 * s12 * (a3 + 2 * c) - (a1 + 2 * a2 * c) * a5 * s12) * z11,
+            "corrected": z[5],
+            "why": "OCR reads '2 cos q2' for 'a2 cos q2' (M12 = a3 + a2 cos q2)",
+        },
+        "z7": {
+            "printed": a4 * s1 * (a3 + 2 * c) * z11,
+            "corrected": z[6],
+            "why": "OCR reads '2 cos q2' for 'a2 cos q2' (M12 = a3 + a2 cos q2)",
+        },
+        "z9": {
+            "printed": a2 * S.dq2 * s * (a3 + 2 * c) * z11,
+            "corrected": z[8],
+            "why": "OCR reads '2 cos q2' for 'a2 cos q2' (M12 = a3 + a2 cos q2)",
+        },
+        "z11": {
+            "printed": z11_two,
+            "corrected": z11,
+            "why": "OCR reads '2 cos q2' for 'a2 cos q2': the printed "
+            "denominator is not det M and vanishes inside the workspace",
+        },
     }
 
 
@@ -344,6 +408,7 @@ def numeric_premises(premises: list[sp.Expr], params):
         x = np.asarray(x, float)
         cols = fn(x[..., 0], x[..., 1], x[..., 2], x[..., 3])
         return np.stack(np.broadcast_arrays(*cols), -1)
+
     return premises_of
 
 
@@ -364,13 +429,15 @@ def corrections_table() -> list[dict[str, object]]:
         zp = list(z)
         zp[k] = v["printed"]
         # For z11 this swaps z11 where it stands alone (B, viscous terms).
-        rows.append({
-            "premise": name,
-            "printed": v["printed"],
-            "corrected": v["corrected"],
-            "printed_residual": witness_value(state_space_residual(zp)),
-            "why": v["why"],
-        })
+        rows.append(
+            {
+                "premise": name,
+                "printed": v["printed"],
+                "corrected": v["corrected"],
+                "printed_residual": witness_value(state_space_residual(zp)),
+                "why": v["why"],
+            }
+        )
     return rows
 
 

@@ -9,8 +9,8 @@ section 5 (:func:`standard_controllers`, :func:`paper_comparison`,
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import replace
-from typing import Callable, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -26,8 +26,16 @@ from ..ts.region import Region
 from ..ts.uncertainty import NormBounded
 from . import printed
 
-__all__ = ["paper_reduced_model", "paper_uncertainty", "membership_pairing", "printed_pid",
-           "standard_controllers", "paper_comparison", "table4", "convergence"]
+__all__ = [
+    "paper_reduced_model",
+    "paper_uncertainty",
+    "membership_pairing",
+    "printed_pid",
+    "standard_controllers",
+    "paper_comparison",
+    "table4",
+    "convergence",
+]
 
 
 def paper_uncertainty(radii: ArrayLike) -> NormBounded:
@@ -35,14 +43,18 @@ def paper_uncertainty(radii: ArrayLike) -> NormBounded:
     z1r, z2r, z3r, z4r, _, z6r, z7r, z8r, z9r, _, _ = np.asarray(radii, float)
     H = np.zeros((4, 2))
     H[2, 0] = H[3, 1] = 1.0
-    W = np.array([[z1r + z2r, z1r, z3r + 2 * z4r, z4r],
-                  [z6r + z7r, z6r, z8r - 2 * z9r, -z9r]])
+    W = np.array(
+        [[z1r + z2r, z1r, z3r + 2 * z4r, z4r], [z6r + z7r, z6r, z8r - 2 * z9r, -z9r]]
+    )
     return NormBounded(H, W, ("row 3", "row 4"))
 
 
-def paper_reduced_model(params=PAPER_PARAMS, region: Region = PAPER_REGION,
-                        uncertainty: str = "paper",
-                        bounds: ArrayLike | None = None) -> ReducedModel:
+def paper_reduced_model(
+    params=PAPER_PARAMS,
+    region: Region = PAPER_REGION,
+    uncertainty: str = "paper",
+    bounds: ArrayLike | None = None,
+) -> ReducedModel:
     """The paper's 8-rule model: premises z5, z10, z11 in Table 2's vertex order.
 
     Parameters
@@ -54,7 +66,9 @@ def paper_reduced_model(params=PAPER_PARAMS, region: Region = PAPER_REGION,
     if uncertainty == "rigorous":
         return model
     if uncertainty != "paper":
-        raise ValueError(f"uncertainty must be 'paper' or 'rigorous', got {uncertainty!r}")
+        raise ValueError(
+            f"uncertainty must be 'paper' or 'rigorous', got {uncertainty!r}"
+        )
     return replace(model, uncertainty=paper_uncertainty(model.radii))
 
 
@@ -70,13 +84,14 @@ def symmetric_input_vertices(model: ReducedModel) -> list[tuple[NDArray, NDArray
     out = []
     for (A, B), v in zip(model.vertices(), z5):
         B = np.array(B, float)
-        B[3, 0] = -v                   # the q̈2 row, τ1 column: B21 = −z5
+        B[3, 0] = -v  # the q̈2 row, τ1 column: B21 = −z5
         out.append((np.asarray(A, float), B))
     return out
 
 
-def membership_pairing(model, table: Sequence[Sequence[int]],
-                       weight_of_min: Sequence[int]) -> dict[str, object]:
+def membership_pairing(
+    model, table: Sequence[Sequence[int]], weight_of_min: Sequence[int]
+) -> dict[str, object]:
     """Check a printed membership table against the model's vertex order.
 
     Parameters
@@ -98,10 +113,13 @@ def membership_pairing(model, table: Sequence[Sequence[int]],
     """
     table = np.asarray(table, int)
     w_min = np.asarray(weight_of_min, int)
-    bits = np.where(table == w_min, 0, 1)            # 0 -> min, 1 -> max
+    bits = np.where(table == w_min, 0, 1)  # 0 -> min, 1 -> max
     p = table.shape[1]
     index = bits @ (2 ** np.arange(p - 1, -1, -1))
-    return {"pairs_with": index, "consistent": bool(np.all(index == np.arange(len(table))))}
+    return {
+        "pairs_with": index,
+        "consistent": bool(np.all(index == np.arange(len(table)))),
+    }
 
 
 def printed_pid(params=PAPER_PARAMS, compensation: str = "none") -> PID:
@@ -115,7 +133,9 @@ def printed_pid(params=PAPER_PARAMS, compensation: str = "none") -> PID:
     return PID(-g["KP"], -g["KI"], -g["KD"], params=params, compensation=compensation)
 
 
-def standard_controllers(params=PAPER_PARAMS, design=None) -> dict[str, Callable[[], object]]:
+def standard_controllers(
+    params=PAPER_PARAMS, design=None
+) -> dict[str, Callable[[], object]]:
     """Factories of the four compared controllers, keyed as in Table 4.
 
     "pid": the paper's gains, no gravity compensation; "ts": the certified
@@ -126,9 +146,12 @@ def standard_controllers(params=PAPER_PARAMS, design=None) -> dict[str, Callable
     m8 = paper_reduced_model(params, PAPER_REGION, "paper")
     return {
         "pid": lambda: printed_pid(params),
-        "ts": lambda: PDCTracking(params, design.F, unchecked_memberships(design.model)),
-        "ts_paper": lambda: PDCTracking(params, printed.F_PRINTED, unchecked_memberships(m8),
-                                        name="ts_paper"),
+        "ts": lambda: PDCTracking(
+            params, design.F, unchecked_memberships(design.model)
+        ),
+        "ts_paper": lambda: PDCTracking(
+            params, printed.F_PRINTED, unchecked_memberships(m8), name="ts_paper"
+        ),
         "ct": lambda: ComputedTorque(params),
     }
 
@@ -141,7 +164,9 @@ def paper_comparison(params=PAPER_PARAMS, design=None, **options) -> dict:
     """
     design = tracking_design(params) if design is None else design
     options.setdefault("region", design.region)
-    return simulate.compare(standard_controllers(params, design), params=params, **options)
+    return simulate.compare(
+        standard_controllers(params, design), params=params, **options
+    )
 
 
 def table4(**options) -> dict[str, dict[str, float]]:
@@ -155,15 +180,23 @@ def table4(**options) -> dict[str, dict[str, float]]:
 def convergence(factor: int = 10, **options) -> dict[str, dict[str, float]]:
     """Relative change of every RMSE when the plant step is refined ``factor``-fold."""
     base = options.pop("substeps", simulate.SUBSTEPS)
-    design = options.pop("design", None) or tracking_design(options.get("params", PAPER_PARAMS))
+    design = options.pop("design", None) or tracking_design(
+        options.get("params", PAPER_PARAMS)
+    )
     a = table4(substeps=base, design=design, **options)
     b = table4(substeps=base * factor, design=design, **options)
     return {k: {q: abs(a[k][q] - b[k][q]) / b[k][q] for q in a[k]} for k in a}
 
 
-def printed_theorem1(vertices, uncertainty: NormBounded, alpha: float = 0.0, *,
-                     X: ArrayLike | None = None, gains: ArrayLike | None = None,
-                     solver: str = "CLARABEL") -> float:
+def printed_theorem1(
+    vertices,
+    uncertainty: NormBounded,
+    alpha: float = 0.0,
+    *,
+    X: ArrayLike | None = None,
+    gains: ArrayLike | None = None,
+    solver: str = "CLARABEL",
+) -> float:
     """Theorem 1 exactly as printed: phase-one value of its LMIs (negative: feasible).
 
     The printed conditions are Ξ_ii < 0 and Ξ_ij + Ξ_ji < 0 with

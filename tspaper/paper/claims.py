@@ -9,19 +9,33 @@ reproduce``); :func:`scorecard` turns both into verdicts.
 from __future__ import annotations
 
 import warnings
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from importlib import resources
-from typing import Callable, Mapping
 
 import numpy as np
 
 from . import printed as paper
 
-__all__ = ["load_registry", "compute", "scorecard", "Computed", "Verdict", "VERDICTS",
-           "fair_items", "FAIR_BASELINE"]
+__all__ = [
+    "load_registry",
+    "compute",
+    "scorecard",
+    "Computed",
+    "Verdict",
+    "VERDICTS",
+    "fair_items",
+    "FAIR_BASELINE",
+]
 
-VERDICTS = ("reproduced", "reproduced within tolerance", "differs", "not reproducible",
-            "paper inconsistent", "by construction")
+VERDICTS = (
+    "reproduced",
+    "reproduced within tolerance",
+    "differs",
+    "not reproducible",
+    "paper inconsistent",
+    "by construction",
+)
 
 
 def load_registry() -> list[dict]:
@@ -43,11 +57,14 @@ def _lookup(ref: str):
 
 def _published(entry: dict):
     """The published value of an entry: from :mod:`tspaper.paper.printed`, or the
-    registry's description of a statement."""
+    registry's description of a statement.
+    """
     if "published_from" in entry:
         table = _lookup(entry["published_from"])
-        if isinstance(table, dict):        # a table's rows, or one row of labelled values
-            return [list(v.values()) if isinstance(v, dict) else v for v in table.values()]
+        if isinstance(table, dict):  # a table's rows, or one row of labelled values
+            return [
+                list(v.values()) if isinstance(v, dict) else v for v in table.values()
+            ]
         return np.asarray(table).tolist()
     return entry.get("published")
 
@@ -119,15 +136,25 @@ def _compute(progress):
     step("premise bounds and T-S models")
     region = premises.PAPER_REGION
     bounds = premises.premise_bounds(P, region)
-    out["table1"] = bounds[:, ::-1].tolist()            # printed order: max, min
+    out["table1"] = bounds[:, ::-1].tolist()  # printed order: max, min
     m_paper = audit.paper_reduced_model(P, region, "paper", bounds)
     lo, hi = m_paper.bounds[:, 0], m_paper.bounds[:, 1]
-    order = [(lo, lo, lo), (lo, lo, hi), (lo, hi, lo), (lo, hi, hi),
-             (hi, lo, lo), (hi, lo, hi), (hi, hi, lo), (hi, hi, hi)]
+    order = [
+        (lo, lo, lo),
+        (lo, lo, hi),
+        (lo, hi, lo),
+        (lo, hi, hi),
+        (hi, lo, lo),
+        (hi, lo, hi),
+        (hi, hi, lo),
+        (hi, hi, hi),
+    ]
     expect = np.array([[o[j][j] for j in range(3)] for o in order])
     out["table2"] = bool(np.allclose(m_paper.vertex_premises, expect))
-    out["table3"] = any(audit.membership_pairing(m_paper, paper.TABLE3, (c,) * 3)["consistent"]
-                        for c in (0, 1))
+    out["table3"] = any(
+        audit.membership_pairing(m_paper, paper.TABLE3, (c,) * 3)["consistent"]
+        for c in (0, 1)
+    )
     full = models.full_model(P, region, bounds)
     xs = region.sample(10_000, seed=7)
     err = np.abs(full.blend(xs)[0] - dynamics.state_matrices(xs, P)[0]).max()
@@ -141,16 +168,23 @@ def _compute(progress):
         solvable = solvable or lmi.try_design(m, 0.0).certified
     out["theorem1"] = solvable
     out["P_posdef"] = bool(np.all(np.linalg.eigvalsh(paper.P_PRINTED) > 0))
-    worst = lmi.best_margin(m_paper.vertices(), paper.P_PRINTED, paper.F_PRINTED, 0.0,
-                            uncertainty=m_paper.uncertainty).worst
+    worst = lmi.best_margin(
+        m_paper.vertices(),
+        paper.P_PRINTED,
+        paper.F_PRINTED,
+        0.0,
+        uncertainty=m_paper.uncertainty,
+    ).worst
     out["PF_satisfy"] = bool(worst < 0)
     out["stability_disturbed"] = _certificate_survives_friction(P)
 
     step("tracking simulations")
     design = tracking_design(P)
     runs = audit.paper_comparison(P, design)
-    out["table4"] = [[runs[c].rmse[q] for q in ("q1", "q2", "dq1", "dq2")] for c in ("ts", "pid")]
-    out["text_pid_q1"] = None        # the paper's two versions are compared
+    out["table4"] = [
+        [runs[c].rmse[q] for q in ("q1", "q2", "dq1", "dq2")] for c in ("ts", "pid")
+    ]
+    out["text_pid_q1"] = None  # the paper's two versions are compared
     out["fig4_labels"] = None
 
     step("fair comparison")
@@ -158,8 +192,12 @@ def _compute(progress):
     judged = fair_items(fair, P)
     for k, v in judged.items():
         out[k] = v["fair"]
-    details = {"fair_items": judged, "printed_gains_worst_eig": worst,
-               "full_model_error": float(err), "rmse": {k: r.rmse for k, r in runs.items()}}
+    details = {
+        "fair_items": judged,
+        "printed_gains_worst_eig": worst,
+        "full_model_error": float(err),
+        "rmse": {k: r.rmse for k, r in runs.items()},
+    }
     for e in load_registry():
         if e["kind"] == "figure":
             out[e["id"]] = f"reproduced twin in {e['chapter']}"
@@ -186,19 +224,28 @@ def fair_items(fair, params) -> dict[str, dict]:
         dev_b = fair.tip_deviation(base, params)
         ratios = [float(b[k] / ts[k]) for k in (2, 3)]
         out[key] = {
-            "ts_beats_pid": (bool(ts[0] < b[0] and ts[1] < b[1]),
-                             f"RMSE q1, q2: T-S {ts[0]:.3g}, {ts[1]:.3g}; {base} "
-                             f"{b[0]:.3g}, {b[1]:.3g} rad"),
-            "path_coincides": (bool(dev_ts < 0.1 * dev_b),
-                               f"largest tip deviation: T-S {dev_ts:.3g} m, {base} "
-                               f"{dev_b:.3g} m"),
-            "velocity_similar": (bool(all(0.5 <= r <= 2.0 for r in ratios)),
-                                 f"velocity RMSE {base}/T-S: "
-                                 + ", ".join(f"{r:.3g}" for r in ratios)),
+            "ts_beats_pid": (
+                bool(ts[0] < b[0] and ts[1] < b[1]),
+                f"RMSE q1, q2: T-S {ts[0]:.3g}, {ts[1]:.3g}; {base} "
+                f"{b[0]:.3g}, {b[1]:.3g} rad",
+            ),
+            "path_coincides": (
+                bool(dev_ts < 0.1 * dev_b),
+                f"largest tip deviation: T-S {dev_ts:.3g} m, {base} {dev_b:.3g} m",
+            ),
+            "velocity_similar": (
+                bool(all(0.5 <= r <= 2.0 for r in ratios)),
+                f"velocity RMSE {base}/T-S: " + ", ".join(f"{r:.3g}" for r in ratios),
+            ),
         }
-    return {k: {"fair": out["fair"][k][0], "plain": out["plain"][k][0],
-                "detail": out["fair"][k][1] + " (plain PID: " + out["plain"][k][1] + ")"}
-            for k in out["fair"]}
+    return {
+        k: {
+            "fair": out["fair"][k][0],
+            "plain": out["plain"][k][0],
+            "detail": out["fair"][k][1] + " (plain PID: " + out["plain"][k][1] + ")",
+        }
+        for k in out["fair"]
+    }
 
 
 def _certificate_survives_friction(params) -> bool:
@@ -211,8 +258,9 @@ def _certificate_survives_friction(params) -> bool:
     from ..arm import designs
     from ..arm.friction import DEFAULT_FRICTION
 
-    return designs.friction_ultimate_bound(designs.certified_design(params),
-                                           DEFAULT_FRICTION).fits
+    return designs.friction_ultimate_bound(
+        designs.certified_design(params), DEFAULT_FRICTION
+    ).fits
 
 
 @dataclass(frozen=True)
@@ -250,8 +298,13 @@ def _verdict_of(entry: dict, ours, done: dict[str, str]) -> tuple[str, str]:
     if kind == "value":
         a, b = np.asarray(ours, float), np.asarray(pub, float)
         rel = float(np.max(np.abs(a - b) / np.abs(b)))
-        v = ("reproduced" if rel <= 1e-3 else
-             "reproduced within tolerance" if rel <= entry["tol"] else "differs")
+        v = (
+            "reproduced"
+            if rel <= 1e-3
+            else "reproduced within tolerance"
+            if rel <= entry["tol"]
+            else "differs"
+        )
         return v, f"largest relative difference {rel:.3g}"
     if kind == "mantissa":
         a, m = np.asarray(ours, float), np.asarray(pub, float)
@@ -260,17 +313,27 @@ def _verdict_of(entry: dict, ours, done: dict[str, str]) -> tuple[str, str]:
         factor = np.where(np.isfinite(k), a / (m * 10.0 ** np.nan_to_num(k)), 0.0)
         ok = np.abs(factor - 1) <= entry["tol"]
         v = "reproduced within tolerance" if ok.all() else "differs"
-        return v, f"{int(ok.sum())} of {ok.size} within {entry['tol']:.0%} for any power of ten"
+        return (
+            v,
+            f"{int(ok.sum())} of {ok.size} within {entry['tol']:.0%} for any power of ten",
+        )
     if kind == "consistent":
         a, b = np.asarray(pub, float).ravel(), np.asarray(_also(entry), float)
         rel = float(np.max(np.abs(a - b) / np.abs(b)))
-        return ("reproduced" if rel <= entry["tol"] else "paper inconsistent",
-                f"the two printed versions differ by {rel:.3g} (relative)")
+        return (
+            "reproduced" if rel <= entry["tol"] else "paper inconsistent",
+            f"the two printed versions differ by {rel:.3g} (relative)",
+        )
     if kind == "solvable":
-        return ("reproduced" if ours else "not reproducible",
-                "feasible" if ours else "LMIs infeasible on the paper's model at alpha = 0")
+        return (
+            "reproduced" if ours else "not reproducible",
+            "feasible" if ours else "LMIs infeasible on the paper's model at alpha = 0",
+        )
     if kind == "by construction":
-        return ("by construction", "holds" if ours else "FAILS: our code breaks its own rule")
+        return (
+            "by construction",
+            "holds" if ours else "FAILS: our code breaks its own rule",
+        )
     if kind == "claim":
         return ("reproduced", "") if ours else (entry.get("if_false", "differs"), "")
     if kind == "figure":
@@ -300,6 +363,17 @@ def scorecard(computed: Computed | Mapping | None = None) -> list[Verdict]:
         pub = _published(e)
         if e["kind"] == "consistent":
             pub = f"{_fmt(pub)} vs {_fmt(_also(e))}"
-        rows.append(Verdict(e["id"], e["item"], e["where"], _fmt(pub), _fmt(ours), verdict,
-                            f"{e.get('why', '')}; {detail}".strip("; "), e["chapter"], e["cell"]))
+        rows.append(
+            Verdict(
+                e["id"],
+                e["item"],
+                e["where"],
+                _fmt(pub),
+                _fmt(ours),
+                verdict,
+                f"{e.get('why', '')}; {detail}".strip("; "),
+                e["chapter"],
+                e["cell"],
+            )
+        )
     return rows

@@ -6,8 +6,8 @@ Presentation only: the verdicts come from :func:`tspaper.paper.claims.scorecard`
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Sequence
 from html import escape
-from typing import Sequence
 
 from .claims import VERDICTS, Verdict
 
@@ -48,8 +48,10 @@ def _slug(verdict: str) -> str:
 
 def _chip(verdict: str, text: str | None = None) -> str:
     colour = VERDICT_COLOURS[verdict]
-    return (f'<span class="sc-chip sc-{_slug(verdict)}" style="background:{colour}">'
-            f"{escape(text or verdict)}</span>")
+    return (
+        f'<span class="sc-chip sc-{_slug(verdict)}" style="background:{colour}">'
+        f"{escape(text or verdict)}</span>"
+    )
 
 
 def _short(text: str, row: Verdict) -> str:
@@ -66,17 +68,24 @@ def scorecard_html(rows: Sequence[Verdict]) -> str:
     strip = "".join(_chip(v, f"{counts[v]} {v}") for v in VERDICTS if counts[v])
     body = []
     for r in rows:
-        details = (f"<details><summary>why</summary><p>{escape(r.reason or '—')}</p>"
-                   f"<p><b>published:</b> {escape(r.published)}</p>"
-                   f"<p><b>ours:</b> {escape(r.ours)}</p></details>")
+        details = (
+            f"<details><summary>why</summary><p>{escape(r.reason or '—')}</p>"
+            f"<p><b>published:</b> {escape(r.published)}</p>"
+            f"<p><b>ours:</b> {escape(r.ours)}</p></details>"
+        )
         body.append(
             f'<tr id="sc-{escape(r.id)}"><td class="sc-item">{escape(r.item)}<br>'
             f'<span class="sc-where">{escape(r.where)}</span></td>'
             f"<td>{_short(r.published, r)}</td><td>{_short(r.ours, r)}</td>"
             f"<td>{_chip(r.verdict)}</td>"
-            f'<td><a href="{r.link}">{escape(r.chapter)}</a></td><td>{details}</td></tr>')
-    head = ("<tr><th>item</th><th>published</th><th>ours</th><th>verdict</th>"
-            "<th>computed in</th><th>details</th></tr>")
-    return (f'{_CSS}<div class="sc-summary">{strip}</div><div class="sc-wrap">'
-            f'<table class="scorecard"><thead>{head}</thead><tbody>{"".join(body)}</tbody>'
-            f"</table></div>")
+            f'<td><a href="{r.link}">{escape(r.chapter)}</a></td><td>{details}</td></tr>'
+        )
+    head = (
+        "<tr><th>item</th><th>published</th><th>ours</th><th>verdict</th>"
+        "<th>computed in</th><th>details</th></tr>"
+    )
+    return (
+        f'{_CSS}<div class="sc-summary">{strip}</div><div class="sc-wrap">'
+        f'<table class="scorecard"><thead>{head}</thead><tbody>{"".join(body)}</tbody>'
+        f"</table></div>"
+    )

@@ -6,18 +6,48 @@ bounds and coverage), :mod:`.reduction` (frozen premises) and :mod:`.lmi`
 (synthesis and checks).
 """
 
-from .reduction import ReducedModel, attach_frozen_uncertainty, centre_radius, reduce_premises
+from .reduction import (
+    ReducedModel,
+    attach_frozen_uncertainty,
+    centre_radius,
+    reduce_premises,
+)
 from .region import OutsideRegionError, Region, vertex_bits
-from .sector import (SectorModel, affine_coefficients, check_multiaffine, grid_bounds,
-                     search_bounds, sector_model, vertex_properties)
-from .uncertainty import (Coverage, NormBounded, coverage, frozen_premise_uncertainty,
-                          uncertainty_residual)
+from .sector import (
+    SectorModel,
+    affine_coefficients,
+    check_multiaffine,
+    grid_bounds,
+    search_bounds,
+    sector_model,
+    vertex_properties,
+)
+from .uncertainty import (
+    Coverage,
+    NormBounded,
+    coverage,
+    frozen_premise_uncertainty,
+    uncertainty_residual,
+)
 
 __all__ = [
-    "Region", "OutsideRegionError", "vertex_bits",
-    "SectorModel", "sector_model", "check_multiaffine", "affine_coefficients",
-    "search_bounds", "grid_bounds", "vertex_properties",
-    "NormBounded", "Coverage", "coverage", "frozen_premise_uncertainty",
+    "Region",
+    "OutsideRegionError",
+    "vertex_bits",
+    "SectorModel",
+    "sector_model",
+    "check_multiaffine",
+    "affine_coefficients",
+    "search_bounds",
+    "grid_bounds",
+    "vertex_properties",
+    "NormBounded",
+    "Coverage",
+    "coverage",
+    "frozen_premise_uncertainty",
     "uncertainty_residual",
-    "ReducedModel", "reduce_premises", "attach_frozen_uncertainty", "centre_radius",
+    "ReducedModel",
+    "reduce_premises",
+    "attach_frozen_uncertainty",
+    "centre_radius",
 ]

@@ -8,16 +8,21 @@ two-rule inverted pendulum on a cart of Wang, Tanaka & Griffin (1996)
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .lmi.synthesis import PDCProblem
 
-__all__ = ["fang2006_vertices", "FANG2006_A_GRID", "FANG2006_B_GRID", "feasibility_map",
-           "CartPendulum"]
+__all__ = [
+    "fang2006_vertices",
+    "FANG2006_A_GRID",
+    "FANG2006_B_GRID",
+    "feasibility_map",
+    "CartPendulum",
+]
 
 #: The grid of Fang et al. (2006), Example 1: a = 2, 2.5, …, 9 and b = 0, 0.5, …, 9.
 FANG2006_A_GRID = np.arange(2.0, 9.0 + 1e-9, 0.5)
@@ -45,9 +50,13 @@ def fang2006_vertices(a, b) -> list:
     return [(A1, B1), (A2, B2), (A3, B3)]
 
 
-def feasibility_map(relaxations: Sequence[str], a_grid: ArrayLike = FANG2006_A_GRID,
-                    b_grid: ArrayLike = FANG2006_B_GRID, alpha: float = 0.0,
-                    **options) -> dict[str, NDArray]:
+def feasibility_map(
+    relaxations: Sequence[str],
+    a_grid: ArrayLike = FANG2006_A_GRID,
+    b_grid: ArrayLike = FANG2006_B_GRID,
+    alpha: float = 0.0,
+    **options,
+) -> dict[str, NDArray]:
     """Outcome of each relaxation at every (a, b) of Fang et al.'s Example 1.
 
     Each relaxation's problem is compiled once, with a and b as cvxpy
@@ -65,8 +74,9 @@ def feasibility_map(relaxations: Sequence[str], a_grid: ArrayLike = FANG2006_A_G
     a, b = cp.Parameter(name="a"), cp.Parameter(name="b")
     out = {}
     for name in relaxations:
-        prob = PDCProblem(fang2006_vertices(a, b), relaxation=name, objective="feasibility",
-                          **options)
+        prob = PDCProblem(
+            fang2006_vertices(a, b), relaxation=name, objective="feasibility", **options
+        )
         grid = np.empty((len(a_grid), len(b_grid)), dtype=object)
         for i, av in enumerate(a_grid):
             for j, bv in enumerate(b_grid):
@@ -120,11 +130,14 @@ class CartPendulum:
         x = np.asarray(x, float)
         th, w = x[..., 0], x[..., 1]
         g, m, l, a = self.g, self.m, self.l, self.a
-        num = g * np.sin(th) - a * m * l * w**2 * np.sin(2 * th) / 2 - a * np.cos(th) * u
+        num = (
+            g * np.sin(th) - a * m * l * w**2 * np.sin(2 * th) / 2 - a * np.cos(th) * u
+        )
         return np.stack([w, num / (4 * l / 3 - a * m * l * np.cos(th) ** 2)], -1)
 
-    def simulate(self, control, x0: ArrayLike, t_final: float, n: int = 401
-                 ) -> tuple[NDArray, NDArray, NDArray]:
+    def simulate(
+        self, control, x0: ArrayLike, t_final: float, n: int = 401
+    ) -> tuple[NDArray, NDArray, NDArray]:
         """Integrate the nonlinear pendulum under the feedback ``u = control(x)``.
 
         Returns
@@ -141,8 +154,14 @@ class CartPendulum:
         from scipy.integrate import solve_ivp
 
         t = np.linspace(0.0, t_final, n)
-        sol = solve_ivp(lambda _, x: self.dynamics(x, float(np.ravel(control(x))[0])),
-                        (0.0, t_final), np.asarray(x0, float), t_eval=t, rtol=1e-9, atol=1e-11)
+        sol = solve_ivp(
+            lambda _, x: self.dynamics(x, float(np.ravel(control(x))[0])),
+            (0.0, t_final),
+            np.asarray(x0, float),
+            t_eval=t,
+            rtol=1e-9,
+            atol=1e-11,
+        )
         if not sol.success:
             raise RuntimeError(f"pendulum integration failed: {sol.message}")
         x = sol.y.T

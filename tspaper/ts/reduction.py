@@ -7,8 +7,8 @@ premises become the norm-bounded uncertainty of
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Callable, Mapping, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -17,8 +17,12 @@ from .region import Region
 from .sector import SectorModel, affine_coefficients, sector_model
 from .uncertainty import frozen_premise_uncertainty
 
-__all__ = ["ReducedModel", "reduce_premises", "attach_frozen_uncertainty",
-           "centre_radius"]
+__all__ = [
+    "ReducedModel",
+    "reduce_premises",
+    "attach_frozen_uncertainty",
+    "centre_radius",
+]
 
 Matrices = Callable[[NDArray], tuple[NDArray, NDArray]]
 
@@ -62,15 +66,22 @@ class ReducedModel(SectorModel):
 def _indices(names: Sequence[str], wanted: Sequence[str], what: str) -> list[int]:
     unknown = [w for w in wanted if w not in names]
     if unknown:
-        raise ValueError(f"{what}: unknown premise name(s) {unknown}; known: {list(names)}")
+        raise ValueError(
+            f"{what}: unknown premise name(s) {unknown}; known: {list(names)}"
+        )
     return [list(names).index(w) for w in wanted]
 
 
-def attach_frozen_uncertainty(model: SectorModel, *, matrices: Matrices, bounds: ArrayLike,
-                              names: Sequence[str], kept: Sequence[str],
-                              exact: Matrices | None = None,
-                              premises: Callable[[NDArray], NDArray] | None = None
-                              ) -> ReducedModel:
+def attach_frozen_uncertainty(
+    model: SectorModel,
+    *,
+    matrices: Matrices,
+    bounds: ArrayLike,
+    names: Sequence[str],
+    kept: Sequence[str],
+    exact: Matrices | None = None,
+    premises: Callable[[NDArray], NDArray] | None = None,
+) -> ReducedModel:
     """Turn ``model`` into a :class:`ReducedModel` whose uncertainty covers the frozen premises.
 
     ``model`` must freeze every premise not in ``kept`` at its midpoint, and
@@ -108,22 +119,39 @@ def attach_frozen_uncertainty(model: SectorModel, *, matrices: Matrices, bounds:
     A0, dA, _, dB = affine_coefficients(matrices, len(names))
     if np.any(dB[frozen_idx] != 0):
         bad = [names[k] for k in frozen_idx if np.any(dB[k] != 0)]
-        raise ValueError(f"B(z) depends on the frozen premise(s) {bad}; freeze only "
-                         "premises that enter A (uncertainty in A only)")
+        raise ValueError(
+            f"B(z) depends on the frozen premise(s) {bad}; freeze only "
+            "premises that enter A (uncertainty in A only)"
+        )
     _check_affine_in(matrices, bounds, frozen_idx, A0, dA, names)
     if exact is None:
         if premises is None:
             raise ValueError("give exact, or premises to build it")
         exact = lambda x: matrices(premises(x))  # noqa: E731
-    unc = frozen_premise_uncertainty(dA[frozen_idx], rad[frozen_idx],
-                                     [names[k] for k in frozen_idx])
-    return ReducedModel(model.A, model.B, model.bounds, model.premises, model.names,
-                        model.region, unc, exact=exact, all_names=names, full_bounds=bounds,
-                        midpoints=mid, radii=rad, kept=tuple(kept),
-                        frozen=tuple(names[k] for k in frozen_idx))
+    unc = frozen_premise_uncertainty(
+        dA[frozen_idx], rad[frozen_idx], [names[k] for k in frozen_idx]
+    )
+    return ReducedModel(
+        model.A,
+        model.B,
+        model.bounds,
+        model.premises,
+        model.names,
+        model.region,
+        unc,
+        exact=exact,
+        all_names=names,
+        full_bounds=bounds,
+        midpoints=mid,
+        radii=rad,
+        kept=tuple(kept),
+        frozen=tuple(names[k] for k in frozen_idx),
+    )
 
 
-def _check_affine_in(matrices, bounds, frozen_idx, A0, dA, names, trials: int = 4) -> None:
+def _check_affine_in(
+    matrices, bounds, frozen_idx, A0, dA, names, trials: int = 4
+) -> None:
     """A(z) − A(z') = Σ_k (z_k − z'_k) ∂A/∂z_k when z, z' differ in frozen premises."""
     rng = np.random.default_rng(2024)
     lo, hi = bounds[:, 0], bounds[:, 1]
@@ -134,16 +162,24 @@ def _check_affine_in(matrices, bounds, frozen_idx, A0, dA, names, trials: int = 
         lhs = matrices(z2)[0] - matrices(z)[0]
         rhs = np.tensordot(z2 - z, dA, axes=(0, 0))
         if np.abs(lhs - rhs).max() > 1e-9 * (1 + np.abs(A0).max() + np.abs(lhs).max()):
-            raise ValueError("A(z) is not affine in the frozen premises "
-                             f"{[names[k] for k in frozen_idx]}; the frozen-premise "
-                             "bound would not cover the model")
+            raise ValueError(
+                "A(z) is not affine in the frozen premises "
+                f"{[names[k] for k in frozen_idx]}; the frozen-premise "
+                "bound would not cover the model"
+            )
 
 
-def reduce_premises(premises: Callable[[NDArray], NDArray], bounds: ArrayLike,
-                    matrices: Matrices, names: Sequence[str], kept: Sequence[str], *,
-                    dependent: Mapping[str, Mapping[str, float]] | None = None,
-                    region: Region | None = None, exact: Matrices | None = None
-                    ) -> ReducedModel:
+def reduce_premises(
+    premises: Callable[[NDArray], NDArray],
+    bounds: ArrayLike,
+    matrices: Matrices,
+    names: Sequence[str],
+    kept: Sequence[str],
+    *,
+    dependent: Mapping[str, Mapping[str, float]] | None = None,
+    region: Region | None = None,
+    exact: Matrices | None = None,
+) -> ReducedModel:
     """A T-S model on the premises ``kept``; the others at midpoint ± radius.
 
     Parameters
@@ -200,11 +236,24 @@ def reduce_premises(premises: Callable[[NDArray], NDArray], bounds: ArrayLike,
         z = np.broadcast_to(mid, zk.shape[:-1] + (len(names),)).copy()
         z[..., kept_idx] = zk
         for k, coef in dependent.items():
-            z[..., names.index(k)] = sum(c * zk[..., kept.index(j)] for j, c in coef.items())
+            z[..., names.index(k)] = sum(
+                c * zk[..., kept.index(j)] for j, c in coef.items()
+            )
         return matrices(z)
 
-    model = sector_model(lambda x: premises(x)[..., kept_idx], bounds[kept_idx],
-                         kept_matrices, kept, region)
-    return attach_frozen_uncertainty(model, matrices=matrices, bounds=bounds, names=names,
-                                     kept=kept + tuple(dependent), exact=exact,
-                                     premises=premises)
+    model = sector_model(
+        lambda x: premises(x)[..., kept_idx],
+        bounds[kept_idx],
+        kept_matrices,
+        kept,
+        region,
+    )
+    return attach_frozen_uncertainty(
+        model,
+        matrices=matrices,
+        bounds=bounds,
+        names=names,
+        kept=kept + tuple(dependent),
+        exact=exact,
+        premises=premises,
+    )

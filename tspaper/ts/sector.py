@@ -11,9 +11,9 @@ the first premise is the most significant bit, "min" before "max".
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Callable, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -22,8 +22,15 @@ from scipy.optimize import minimize
 from .region import OutsideRegionError, Region, vertex_bits
 from .uncertainty import NormBounded
 
-__all__ = ["SectorModel", "sector_model", "check_multiaffine", "affine_coefficients",
-           "search_bounds", "grid_bounds", "vertex_properties"]
+__all__ = [
+    "SectorModel",
+    "sector_model",
+    "check_multiaffine",
+    "affine_coefficients",
+    "search_bounds",
+    "grid_bounds",
+    "vertex_properties",
+]
 
 
 @dataclass(frozen=True)
@@ -97,7 +104,8 @@ class SectorModel:
             names = ", ".join(self.names[i] for i in k)
             raise OutsideRegionError(
                 f"premise(s) {names} outside the bounds of the T-S model; "
-                "the state has left the region where the model is exact")
+                "the state has left the region where the model is exact"
+            )
         safe = np.where(width > 0, width, 1.0)
         w_max = np.where(width > 0, np.clip((z - lo) / safe, 0.0, 1.0), 0.5)
         return np.stack([1.0 - w_max, w_max], -1)
@@ -115,8 +123,10 @@ class SectorModel:
     @cached_property
     def _bounds_list(self) -> list:
         """Bounds as (lo, hi, width, slack) floats, for the single-state path."""
-        return [(lo, hi, hi - lo, 1e-9 * max(hi - lo, abs(lo), abs(hi), 1e-300))
-                for lo, hi in self.bounds.tolist()]
+        return [
+            (lo, hi, hi - lo, 1e-9 * max(hi - lo, abs(lo), abs(hi), 1e-300))
+            for lo, hi in self.bounds.tolist()
+        ]
 
     def _memberships_single(self, z: list) -> NDArray:
         """Float fast path of :meth:`memberships_from_premises` for one state."""
@@ -141,16 +151,17 @@ class SectorModel:
         x = np.asarray(x, dtype=float)
         if self.region is not None and not np.all(self.region.contains(x)):
             raise OutsideRegionError(
-                f"state outside the region {self.region.name!r} of the T-S model")
+                f"state outside the region {self.region.name!r} of the T-S model"
+            )
         return self.memberships_from_premises(self.premises(x))
 
     def blend(self, x: ArrayLike) -> tuple[NDArray, NDArray]:
         """Σ h_i(x) A_i and Σ h_i(x) B_i, shapes (..., n, n) and (..., n, m)."""
         h = self.memberships(x)
-        return (np.tensordot(h, self.A, axes=(-1, 0)),
-                np.tensordot(h, self.B, axes=(-1, 0)))
-
-
+        return (
+            np.tensordot(h, self.A, axes=(-1, 0)),
+            np.tensordot(h, self.B, axes=(-1, 0)),
+        )
 
 
 def sector_model(
@@ -214,8 +225,9 @@ def sector_model(
     bits = vertex_bits(p)
     zv = np.where(bits == 1, bounds[:, 1], bounds[:, 0])
     A, B = matrices(zv)
-    return SectorModel(np.asarray(A, float), np.asarray(B, float), bounds,
-                       premises, names, region)
+    return SectorModel(
+        np.asarray(A, float), np.asarray(B, float), bounds, premises, names, region
+    )
 
 
 def check_multiaffine(matrices, bounds, trials: int = 3) -> None:
@@ -239,7 +251,8 @@ def check_multiaffine(matrices, bounds, trials: int = 3) -> None:
                 if np.abs(np.asarray(m_mid) - np.asarray(m_at)).max() > 1e-9 * scale:
                     raise ValueError(
                         "matrices(z) is not affine in each premise; sector "
-                        "nonlinearity needs A(z), B(z) multi-affine in the premises")
+                        "nonlinearity needs A(z), B(z) multi-affine in the premises"
+                    )
 
 
 def affine_coefficients(matrices, p: int) -> tuple[NDArray, NDArray, NDArray, NDArray]:
@@ -247,7 +260,6 @@ def affine_coefficients(matrices, p: int) -> tuple[NDArray, NDArray, NDArray, ND
     A0, B0 = matrices(np.zeros(p))
     Ae, Be = matrices(np.eye(p))
     return A0, Ae - A0, B0, Be - B0
-
 
 
 def search_bounds(
@@ -281,15 +293,21 @@ def search_bounds(
         for col, sign in ((0, 1.0), (1, -1.0)):
             order = np.argsort(sign * z[:, j])[:starts]
             for x0 in pts[order]:
-                res = minimize(lambda x: sign * premises(x)[j], x0,
-                               method="L-BFGS-B", bounds=box)
+                res = minimize(
+                    lambda x: sign * premises(x)[j], x0, method="L-BFGS-B", bounds=box
+                )
                 value = premises(res.x)[j]
-                out[j, col] = min(out[j, col], value) if col == 0 else max(out[j, col], value)
+                out[j, col] = (
+                    min(out[j, col], value) if col == 0 else max(out[j, col], value)
+                )
     return out
 
 
-def grid_bounds(premises: Callable[[NDArray], NDArray], box: ArrayLike,
-                grid: int | Sequence[int] = 21) -> NDArray:
+def grid_bounds(
+    premises: Callable[[NDArray], NDArray],
+    box: ArrayLike,
+    grid: int | Sequence[int] = 21,
+) -> NDArray:
     """Min and max of each premise over a plain grid of the box, shape (p, 2).
 
     A grid alone under-estimates bounds, and across a singularity it returns
@@ -301,7 +319,6 @@ def grid_bounds(premises: Callable[[NDArray], NDArray], box: ArrayLike,
     pts = np.stack(np.meshgrid(*axes, indexing="ij"), -1).reshape(-1, len(box))
     z = premises(pts)
     return np.stack([z.min(0), z.max(0)], -1)
-
 
 
 def vertex_properties(model: SectorModel) -> list[dict[str, object]]:
@@ -318,16 +335,20 @@ def vertex_properties(model: SectorModel) -> list[dict[str, object]]:
     out = []
     for i, (A, B) in enumerate(zip(model.A, model.B), start=1):
         ctrb = control.ctrb(A, B)
-        lower = B[-B.shape[1]:, :]
+        lower = B[-B.shape[1] :, :]
         eig = np.linalg.eigvals(lower)
-        out.append({
-            "rule": i,
-            "premises": dict(zip(model.names, model.vertex_premises[i - 1])),
-            "ctrb_rank": int(np.linalg.matrix_rank(ctrb)),
-            "ctrb_cond": float(np.linalg.cond(ctrb)),
-            "b_eigenvalues": eig,
-            "b_symmetric": bool(np.allclose(lower, lower.T)),
-            "b_positive_definite": bool(np.allclose(lower, lower.T)
-                                        and np.all(np.linalg.eigvalsh(lower) > 0)),
-        })
+        out.append(
+            {
+                "rule": i,
+                "premises": dict(zip(model.names, model.vertex_premises[i - 1])),
+                "ctrb_rank": int(np.linalg.matrix_rank(ctrb)),
+                "ctrb_cond": float(np.linalg.cond(ctrb)),
+                "b_eigenvalues": eig,
+                "b_symmetric": bool(np.allclose(lower, lower.T)),
+                "b_positive_definite": bool(
+                    np.allclose(lower, lower.T)
+                    and np.all(np.linalg.eigvalsh(lower) > 0)
+                ),
+            }
+        )
     return out

@@ -7,8 +7,9 @@ are frozen is decided in :mod:`tspaper.ts.reduction`.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -16,8 +17,13 @@ from numpy.typing import ArrayLike, NDArray
 if TYPE_CHECKING:  # pragma: no cover
     from .reduction import ReducedModel
 
-__all__ = ["NormBounded", "Coverage", "frozen_premise_uncertainty", "coverage",
-           "uncertainty_residual"]
+__all__ = [
+    "NormBounded",
+    "Coverage",
+    "frozen_premise_uncertainty",
+    "coverage",
+    "uncertainty_residual",
+]
 
 
 @dataclass(frozen=True)
@@ -48,8 +54,15 @@ class NormBounded:
 
     def __post_init__(self) -> None:
         H, W = np.asarray(self.H, float), np.asarray(self.W, float)
-        if H.ndim != 2 or W.ndim != 2 or H.shape[1] != W.shape[0] or H.shape[0] != W.shape[1]:
-            raise ValueError(f"H (n, q) and W (q, n) do not match: {H.shape}, {W.shape}")
+        if (
+            H.ndim != 2
+            or W.ndim != 2
+            or H.shape[1] != W.shape[0]
+            or H.shape[0] != W.shape[1]
+        ):
+            raise ValueError(
+                f"H (n, q) and W (q, n) do not match: {H.shape}, {W.shape}"
+            )
         if not (np.all(np.isfinite(H)) and np.all(np.isfinite(W))):
             raise ValueError("H and W must be finite")
         object.__setattr__(self, "H", H)
@@ -78,14 +91,17 @@ class NormBounded:
         dA = np.asarray(dA, dtype=float)
         basis = np.einsum("ik,kj->kij", self.H, self.W).reshape(self.channels, -1).T
         flat = dA.reshape(dA.shape[:-2] + (-1,))
-        delta, *_ = np.linalg.lstsq(basis, flat.reshape(-1, flat.shape[-1]).T, rcond=None)
+        delta, *_ = np.linalg.lstsq(
+            basis, flat.reshape(-1, flat.shape[-1]).T, rcond=None
+        )
         delta = delta.T.reshape(flat.shape[:-1] + (self.channels,))
         residual = np.linalg.norm(flat - delta @ basis.T, axis=-1)
         return delta, residual
 
 
-def frozen_premise_uncertainty(dA: ArrayLike, radii: ArrayLike,
-                               names: Sequence[str]) -> NormBounded:
+def frozen_premise_uncertainty(
+    dA: ArrayLike, radii: ArrayLike, names: Sequence[str]
+) -> NormBounded:
     """The exact bound for premises frozen at their midpoints.
 
     If A(z) is affine in the frozen premises z_k ∈ [z_k,m − z_k,r, z_k,m + z_k,r],
@@ -168,8 +184,14 @@ def uncertainty_residual(model: ReducedModel, x: ArrayLike) -> NDArray:
     return A_true - A_blend
 
 
-def coverage(model: ReducedModel, x: ArrayLike, *, test: str = "matrix",
-             block: str = "diagonal", tol: float = 1e-9) -> Coverage:
+def coverage(
+    model: ReducedModel,
+    x: ArrayLike,
+    *,
+    test: str = "matrix",
+    block: str = "diagonal",
+    tol: float = 1e-9,
+) -> Coverage:
     """Does the model's uncertainty description cover ΔA(x) at the states ``x``?
 
     Parameters
@@ -207,7 +229,9 @@ def coverage(model: ReducedModel, x: ArrayLike, *, test: str = "matrix",
             if unc.channels and np.linalg.matrix_rank(basis) < unc.channels:
                 # Channels share matrix entries: least squares is not the min-max δ.
                 flat = dA.reshape(len(x), -1)
-                size, _ = _minmax_fit(np.broadcast_to(basis, (len(x),) + basis.shape), flat)
+                size, _ = _minmax_fit(
+                    np.broadcast_to(basis, (len(x),) + basis.shape), flat
+                )
                 size = np.where(np.isfinite(size), size, np.abs(delta).max(-1))
         else:
             # ΔA = H D W: D = H⁺ ΔA W⁺ is the only candidate if H, W have full rank.
@@ -226,7 +250,9 @@ def coverage(model: ReducedModel, x: ArrayLike, *, test: str = "matrix",
             residual = np.linalg.norm(y - w @ H.T, axis=-1)
             vn = np.linalg.norm(v, axis=-1)
             wn = np.linalg.norm(w, axis=-1)
-            size = np.where(vn > 0, wn / np.where(vn > 0, vn, 1.0), np.where(wn > 0, np.inf, 0.0))
+            size = np.where(
+                vn > 0, wn / np.where(vn > 0, vn, 1.0), np.where(wn > 0, np.inf, 0.0)
+            )
         else:
             size, residual = _minmax_fit(H[None, :, :] * v[:, None, :], y)
     covered = (residual <= tol * scale) & (size <= 1 + tol)
@@ -234,7 +260,7 @@ def coverage(model: ReducedModel, x: ArrayLike, *, test: str = "matrix",
 
 
 def _minmax_fit(G: NDArray, y: NDArray) -> tuple[NDArray, NDArray]:
-    """min max|δ| with G_k δ = y_k for each k, by linear programming.
+    """Min max|δ| with G_k δ = y_k for each k, by linear programming.
 
     Returns the optimal max|δ| (inf where no δ solves the equations) and the
     least-squares residual there.
@@ -247,8 +273,15 @@ def _minmax_fit(G: NDArray, y: NDArray) -> tuple[NDArray, NDArray]:
     c = np.r_[np.zeros(q), 1.0]
     A_ub = np.block([[np.eye(q), -np.ones((q, 1))], [-np.eye(q), -np.ones((q, 1))]])
     for k in range(N):
-        res = linprog(c, A_ub=A_ub, b_ub=np.zeros(2 * q), A_eq=np.c_[G[k], np.zeros(rows)],
-                      b_eq=y[k], bounds=[(None, None)] * q + [(0, None)], method="highs")
+        res = linprog(
+            c,
+            A_ub=A_ub,
+            b_ub=np.zeros(2 * q),
+            A_eq=np.c_[G[k], np.zeros(rows)],
+            b_eq=y[k],
+            bounds=[(None, None)] * q + [(0, None)],
+            method="highs",
+        )
         if res.status == 0:
             size[k] = res.x[-1]
         else:  # y not in the range of G: report the least-squares residual

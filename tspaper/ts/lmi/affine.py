@@ -34,7 +34,7 @@ class Affine:
     ``const`` maps the same keys to (p, q) arrays.
     """
 
-    __array_ufunc__ = None          # make numpy defer to our reflected operators
+    __array_ufunc__ = None  # make numpy defer to our reflected operators
 
     def __init__(self, shape, lin=None, const=None):
         self.shape = tuple(shape)
@@ -66,7 +66,11 @@ class Affine:
                 raise ValueError(f"shapes {self.shape} and {other.shape} do not match")
         lin = dict(self.lin)
         for k, t in other.lin.items():
-            lin[k] = tuple(np.concatenate([a, b]) for a, b in zip(lin[k], t)) if k in lin else t
+            lin[k] = (
+                tuple(np.concatenate([a, b]) for a, b in zip(lin[k], t))
+                if k in lin
+                else t
+            )
         const = dict(self.const)
         for k, v in other.const.items():
             const[k] = const[k] + v if k in const else v
@@ -87,13 +91,18 @@ class Affine:
         if isinstance(other, DecayRef):
             if "decay" in self.lin or "decay" in self.const:
                 raise ValueError("the decay parameter enters only once")
-            return Affine(self.shape, {"decay" if k is None else k: t
-                                       for k, t in self.lin.items()},
-                          {"decay" if k is None else k: v for k, v in self.const.items()})
+            return Affine(
+                self.shape,
+                {"decay" if k is None else k: t for k, t in self.lin.items()},
+                {"decay" if k is None else k: v for k, v in self.const.items()},
+            )
         if np.ndim(other) == 0:
             c = float(other)
-            return Affine(self.shape, {k: (r, cc, c * v) for k, (r, cc, v) in self.lin.items()},
-                          {k: c * v for k, v in self.const.items()})
+            return Affine(
+                self.shape,
+                {k: (r, cc, c * v) for k, (r, cc, v) in self.lin.items()},
+                {k: c * v for k, v in self.const.items()},
+            )
         E = np.asarray(other, float)
         if self.shape != (1, 1):
             raise ValueError("only a scalar expression can scale a matrix")
@@ -102,6 +111,7 @@ class Affine:
         def rows(r, v):
             idx = np.repeat(np.arange(len(r)), len(nz))
             return np.tile(nz, len(r)), idx, v[idx] * np.tile(E.ravel()[nz], len(r))
+
         return self._remap(E.shape, rows, lambda c: c[0, 0] * E)
 
     __rmul__ = __mul__
@@ -116,12 +126,13 @@ class Affine:
         p, q = self.shape
         t = R.shape[1]
 
-        def rows(r, v):            # (a, b) -> (a, d), times R[b, d]
+        def rows(r, v):  # (a, b) -> (a, d), times R[b, d]
             a, b = np.divmod(r, q)
             bb, dd = np.nonzero(R)
             sel = b[:, None] == bb[None, :]
             i, k = np.nonzero(sel)
             return a[i] * t + dd[k], i, v[i] * R[bb[k], dd[k]]
+
         return self._remap((p, t), rows, lambda c: c @ R)
 
     def __rmatmul__(self, other):
@@ -130,12 +141,13 @@ class Affine:
             L = L[None, :]
         p, q = self.shape
 
-        def rows(r, v):            # (a, b) -> (c, b), times L[c, a]
+        def rows(r, v):  # (a, b) -> (c, b), times L[c, a]
             a, b = np.divmod(r, q)
             cc, aa = np.nonzero(L)
             sel = a[:, None] == aa[None, :]
             i, k = np.nonzero(sel)
             return cc[k] * q + b[i], i, v[i] * L[cc[k], aa[k]]
+
         return self._remap((L.shape[0], q), rows, lambda c: L @ c)
 
     @property
@@ -145,6 +157,7 @@ class Affine:
         def rows(r, v):
             a, b = np.divmod(r, q)
             return b * p + a, np.arange(len(r)), v
+
         return self._remap((q, p), rows, lambda c: c.T)
 
     def __getitem__(self, key):
@@ -156,14 +169,21 @@ class Affine:
         def rows(r, v):
             keep = np.flatnonzero(new[r] >= 0)
             return new[r[keep]], keep, v[keep]
+
         return self._remap(idx.shape, rows, lambda c: np.atleast_2d(c[key]))
 
 
 class AffineVar(Affine):
     """A decision variable: a slice of z, full or symmetric; ``value`` after a solve."""
 
-    def __init__(self, ops: AffineOps, name: str, shape, symmetric: bool = False,
-                 nonneg: bool = False):
+    def __init__(
+        self,
+        ops: AffineOps,
+        name: str,
+        shape,
+        symmetric: bool = False,
+        nonneg: bool = False,
+    ):
         p, q = shape
         offset = ops.size
         if symmetric:
@@ -177,8 +197,9 @@ class AffineVar(Affine):
             slots = p * q
             cols = offset + np.arange(slots, dtype=np.int64)
         ops.size += slots
-        super().__init__(shape, {None: (np.arange(p * q, dtype=np.int64), cols,
-                                        np.ones(p * q))}, {})
+        super().__init__(
+            shape, {None: (np.arange(p * q, dtype=np.int64), cols, np.ones(p * q))}, {}
+        )
         self.ops, self.name, self.offset, self.slots = ops, name, offset, slots
         self._cols = cols
         self.nonneg = nonneg
@@ -200,7 +221,7 @@ class AffineOps:
         self.variables: dict[str, AffineVar] = {}
         self.slack: dict[str, AffineVar] = {}
         self.decay_ref = DecayRef()
-        self.decay = None        # the cvxpy parameter, set by the problem
+        self.decay = None  # the cvxpy parameter, set by the problem
         self._z = None
 
     # ---- variables
@@ -233,13 +254,15 @@ class AffineOps:
             c0 = 0
             for b, w in zip(row, widths):
                 if b.shape != (h, w):
-                    raise ValueError(f"block of shape {b.shape} where ({h}, {w}) is needed")
+                    raise ValueError(
+                        f"block of shape {b.shape} where ({h}, {w}) is needed"
+                    )
                 for k, (r, c, v) in b.lin.items():
                     a, bb = np.divmod(r, w)
                     t = ((a + r0) * Q + bb + c0, c, v)
                     lin.setdefault(k, []).append(t)
                 for k, v in b.const.items():
-                    const.setdefault(k, np.zeros((P, Q)))[r0:r0 + h, c0:c0 + w] += v
+                    const.setdefault(k, np.zeros((P, Q)))[r0 : r0 + h, c0 : c0 + w] += v
                 c0 += w
             r0 += h
         lin = {k: tuple(np.concatenate(x) for x in zip(*ts)) for k, ts in lin.items()}
@@ -251,12 +274,14 @@ class AffineOps:
 
         def rows(r, vals):
             return r * (q + 1), np.arange(len(r)), vals
+
         return v._remap((q, q), rows, lambda c: np.diag(np.ravel(c)))
 
     # ---- conversion to cvxpy
     @property
     def z(self):
         import cvxpy as cp
+
         if self._z is None:
             self._z = cp.Variable(max(self.size, 1), name="z")
         return self._z

@@ -22,7 +22,14 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Vars", "NumpyOps", "CvxpyOps", "lyapunov_family", "disk_family", "cone_family"]
+__all__ = [
+    "Vars",
+    "NumpyOps",
+    "CvxpyOps",
+    "lyapunov_family",
+    "disk_family",
+    "cone_family",
+]
 
 
 @dataclass
@@ -75,21 +82,25 @@ class CvxpyOps:
     @staticmethod
     def bmat(rows):
         import cvxpy as cp
+
         return cp.bmat(rows)
 
     @staticmethod
     def diag(v):
         import cvxpy as cp
+
         return cp.diag(v)
 
     def sym(self, name: str, k: int):
         import cvxpy as cp
+
         var = cp.Variable((k, k), symmetric=True, name=name)
         self.slack[name] = var
         return var
 
     def full(self, name: str, k: int):
         import cvxpy as cp
+
         var = cp.Variable((k, k), name=name)
         self.slack[name] = var
         return var
@@ -114,6 +125,7 @@ def lyapunov_family(A, B, v: Vars, ops, uncertainty=None, time: str = "continuou
         return A[i] @ X - B[i] @ v.M[j]
 
     if time == "continuous":
+
         def block(i, j):
             g = G_(i, j)
             upper = g + g.T + v.decay * X
@@ -122,14 +134,20 @@ def lyapunov_family(A, B, v: Vars, ops, uncertainty=None, time: str = "continuou
             WX = W @ X
             return ops.bmat([[upper + H @ G @ H.T, WX.T], [WX, -G]])
     else:
+
         def block(i, j):
             g = G_(i, j)
             if H is None:
                 return ops.bmat([[-(v.decay * X), -g.T], [-g, -X]])
             WX = W @ X
-            return ops.bmat([[-(v.decay * X), -g.T, -WX.T],
-                             [-g, -X + H @ G @ H.T, _zeros(n, q)],
-                             [-WX, _zeros(q, n), -G]])
+            return ops.bmat(
+                [
+                    [-(v.decay * X), -g.T, -WX.T],
+                    [-g, -X + H @ G @ H.T, _zeros(n, q)],
+                    [-WX, _zeros(q, n), -G],
+                ]
+            )
+
     return block
 
 
@@ -140,6 +158,7 @@ def disk_family(A, B, v: Vars, ops, centre: float, radius: float):
     def block(i, j):
         g = A[i] @ X - B[i] @ v.M[j] - centre * X
         return ops.bmat([[-radius * X, g], [g.T, -radius * X]])
+
     return block
 
 
@@ -150,5 +169,8 @@ def cone_family(A, B, v: Vars, ops, angle: float):
 
     def block(i, j):
         g = A[i] @ X - B[i] @ v.M[j]
-        return ops.bmat([[s * (g + g.T), c * (g - g.T)], [c * (g.T - g), s * (g + g.T)]])
+        return ops.bmat(
+            [[s * (g + g.T), c * (g - g.T)], [c * (g.T - g), s * (g + g.T)]]
+        )
+
     return block

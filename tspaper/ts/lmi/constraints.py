@@ -11,8 +11,9 @@ else changes.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -20,8 +21,17 @@ from numpy.typing import ArrayLike
 from ..region import Region
 from .blocks import cone_family, disk_family
 
-__all__ = ["Constraint", "DiskPoles", "ConicSector", "InputBound", "GainBound",
-           "OutputBound", "ContainsPoints", "ContainsBox", "InsideBox"]
+__all__ = [
+    "Constraint",
+    "DiskPoles",
+    "ConicSector",
+    "InputBound",
+    "GainBound",
+    "OutputBound",
+    "ContainsPoints",
+    "ContainsBox",
+    "InsideBox",
+]
 
 
 class Constraint:
@@ -94,16 +104,21 @@ class ConicSector(Constraint):
 def _as_points(points: ArrayLike, n: int) -> np.ndarray:
     pts = np.atleast_2d(np.asarray(points, float))
     if pts.shape[1] != n or not np.all(np.isfinite(pts)):
-        raise ValueError(f"points must be finite with {n} components, got shape {pts.shape}")
+        raise ValueError(
+            f"points must be finite with {n} components, got shape {pts.shape}"
+        )
     return pts
 
 
 def _containment(ctx, points) -> dict[str, Any]:
     """x0ᵀ X⁻¹ x0 <= 1  <=>  [[1, x0ᵀ], [x0, X]] ⪰ 0."""
     pts = _as_points(points, ctx.n)
-    return {f"contains {k + 1}": -ctx.ops.bmat([[np.ones((1, 1)), p[None, :]],
-                                                  [p[:, None], ctx.vars.X]])
-            for k, p in enumerate(pts)}
+    return {
+        f"contains {k + 1}": -ctx.ops.bmat(
+            [[np.ones((1, 1)), p[None, :]], [p[:, None], ctx.vars.X]]
+        )
+        for k, p in enumerate(pts)
+    }
 
 
 @dataclass(frozen=True)
@@ -145,9 +160,10 @@ class InputBound(Constraint):
             mu2 = ctx.variable("mu2")
             for i, Mi in enumerate(ctx.vars.M):
                 for k in range(ctx.m):
-                    row = Mi[k:k + 1, :]
+                    row = Mi[k : k + 1, :]
                     out[f"input {k + 1} rule {i + 1}"] = -ops.bmat(
-                        [[X, row.T], [row, (w[k] ** 2) * mu2 * np.ones((1, 1))]])
+                        [[X, row.T], [row, (w[k] ** 2) * mu2 * np.ones((1, 1))]]
+                    )
             return out
         if self.mu is None:
             mu2 = ctx.variable("mu2")
@@ -160,11 +176,14 @@ class InputBound(Constraint):
         for i, Mi in enumerate(ctx.vars.M):
             if per_input:
                 for k in range(ctx.m):
-                    row = Mi[k:k + 1, :]
+                    row = Mi[k : k + 1, :]
                     out[f"input {k + 1} rule {i + 1}"] = -ops.bmat(
-                        [[X, row.T], [row, mu2[k] * np.ones((1, 1))]])
+                        [[X, row.T], [row, mu2[k] * np.ones((1, 1))]]
+                    )
             else:
-                out[f"input rule {i + 1}"] = -ops.bmat([[X, Mi.T], [Mi, mu2 * np.eye(ctx.m)]])
+                out[f"input rule {i + 1}"] = -ops.bmat(
+                    [[X, Mi.T], [Mi, mu2 * np.eye(ctx.m)]]
+                )
         return out
 
 
@@ -184,7 +203,9 @@ class GainBound(Constraint):
         out = {"X >= I": np.eye(ctx.n) - X}
         mu2 = float(self.mu) ** 2
         for i, Mi in enumerate(ctx.vars.M):
-            out[f"gain rule {i + 1}"] = -ops.bmat([[X, Mi.T], [Mi, mu2 * np.eye(ctx.m)]])
+            out[f"gain rule {i + 1}"] = -ops.bmat(
+                [[X, Mi.T], [Mi, mu2 * np.eye(ctx.m)]]
+            )
         return out
 
 
@@ -201,7 +222,11 @@ class OutputBound(Constraint):
             raise ValueError(f"C must have {ctx.n} columns")
         X = ctx.vars.X
         XC = X @ C.T
-        return {"output": -ctx.ops.bmat([[X, XC], [XC.T, float(self.mu) ** 2 * np.eye(len(C))]])}
+        return {
+            "output": -ctx.ops.bmat(
+                [[X, XC], [XC.T, float(self.mu) ** 2 * np.eye(len(C))]]
+            )
+        }
 
 
 @dataclass(frozen=True)
@@ -248,5 +273,8 @@ class InsideBox(Constraint):
     def blocks(self, ctx):
         lim = self._limits(ctx.n)
         X = ctx.vars.X
-        return {f"inside x{k + 1}": X[k:k + 1, k:k + 1] - lim[k] ** 2 * np.ones((1, 1))
-                for k in range(ctx.n) if np.isfinite(lim[k])}
+        return {
+            f"inside x{k + 1}": X[k : k + 1, k : k + 1] - lim[k] ** 2 * np.ones((1, 1))
+            for k in range(ctx.n)
+            if np.isfinite(lim[k])
+        }

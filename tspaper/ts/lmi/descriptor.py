@@ -20,8 +20,8 @@ diag(0, H Γ Hᵀ) and the border [X1 Wᵀ; 0] with −Γ, as in the standard fo
 from __future__ import annotations
 
 import time as _time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Callable, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -32,8 +32,13 @@ from .affine import AffineOps
 from .blocks import NumpyOps
 from .relaxations import relax_family
 
-__all__ = ["DescriptorModel", "DescriptorDesign", "design_descriptor_pdc",
-           "descriptor_frozen_check", "descriptor_vertex_loops"]
+__all__ = [
+    "DescriptorModel",
+    "DescriptorDesign",
+    "design_descriptor_pdc",
+    "descriptor_frozen_check",
+    "descriptor_vertex_loops",
+]
 
 
 @dataclass(frozen=True)
@@ -95,7 +100,9 @@ class DescriptorDesign:
 
     @property
     def gain_norm(self) -> float:
-        return float(max(np.linalg.norm(F, 2) for F in self.F.reshape(-1, *self.F.shape[2:])))
+        return float(
+            max(np.linalg.norm(F, 2) for F in self.F.reshape(-1, *self.F.shape[2:]))
+        )
 
     def gain(self, x: ArrayLike) -> NDArray:
         """Σ_j Σ_k h_j v_k F_jk at x, shape (..., m, n)."""
@@ -104,7 +111,9 @@ class DescriptorDesign:
         return np.einsum("...j,...k,jkab->...ab", h, v, self.F)
 
 
-def _blocks(model, V, ops, alpha, relaxation, input_bound, inside, contains=None, mu2=None):
+def _blocks(
+    model, V, ops, alpha, relaxation, input_bound, inside, contains=None, mu2=None
+):
     """Every block that must be ≺ 0 (strict) or ⪯ 0 (bounds).
 
     With ``mu2`` (a variable), the input bound is |u_a| <= sqrt(mu2)·input_bound[a].
@@ -115,6 +124,7 @@ def _blocks(model, V, ops, alpha, relaxation, input_bound, inside, contains=None
     unc = model.uncertainty
     strict, bounds = {}, {}
     for k in range(len(E)):
+
         def Y(i, j, k=k):
             g = A[i] @ X1 - B[i] @ M[j][k] - E[k] @ X3
             top = X3 + X3.T + 2 * alpha * X1
@@ -126,35 +136,53 @@ def _blocks(model, V, ops, alpha, relaxation, input_bound, inside, contains=None
             G = ops.diag(gamma)
             q = H.shape[1]
             WX = W @ X1
-            return ops.bmat([[top, off.T, WX.T],
-                             [off, low + H @ G @ H.T, np.zeros((n, q))],
-                             [WX, np.zeros((q, n)), -G]])
+            return ops.bmat(
+                [
+                    [top, off.T, WX.T],
+                    [off, low + H @ G @ H.T, np.zeros((n, q))],
+                    [WX, np.zeros((q, n)), -G],
+                ]
+            )
+
         strict.update(relax_family(Y, r, relaxation, ops, f"E{k + 1}"))
         if input_bound is not None:
             mu = np.asarray(input_bound, float)
             for j in range(r):
                 for a in range(m):
-                    row = M[j][k][a:a + 1, :]
-                    corner = (mu[a] ** 2 * np.ones((1, 1)) if mu2 is None
-                              else (mu[a] ** 2) * mu2 * np.ones((1, 1)))
+                    row = M[j][k][a : a + 1, :]
+                    corner = (
+                        mu[a] ** 2 * np.ones((1, 1))
+                        if mu2 is None
+                        else (mu[a] ** 2) * mu2 * np.ones((1, 1))
+                    )
                     bounds[f"input {a + 1} rule {j + 1},{k + 1}"] = -ops.bmat(
-                        [[X1, row.T], [row, corner]])
+                        [[X1, row.T], [row, corner]]
+                    )
     if inside is not None:
         for a, lim in enumerate(inside):
-            bounds[f"inside x{a + 1}"] = X1[a:a + 1, a:a + 1] - lim**2 * np.ones((1, 1))
+            bounds[f"inside x{a + 1}"] = X1[a : a + 1, a : a + 1] - lim**2 * np.ones(
+                (1, 1)
+            )
     if contains is not None:
         for c, p in enumerate(np.atleast_2d(np.asarray(contains, float))):
-            bounds[f"contains {c + 1}"] = -ops.bmat([[np.ones((1, 1)), p[None, :]],
-                                                     [p[:, None], X1]])
+            bounds[f"contains {c + 1}"] = -ops.bmat(
+                [[np.ones((1, 1)), p[None, :]], [p[:, None], X1]]
+            )
     return strict, bounds
 
 
-def design_descriptor_pdc(model: DescriptorModel, alpha: float = 0.0, *,
-                          relaxation: str = "wtg", input_bound: Sequence[float] | None = None,
-                          inside: Sequence[float] | None = None,
-                          shape: Sequence[float] | None = None, margin: float = 1e-5,
-                          least_scale_from: ArrayLike | None = None,
-                          solver: str = "CLARABEL") -> DescriptorDesign:
+def design_descriptor_pdc(
+    model: DescriptorModel,
+    alpha: float = 0.0,
+    *,
+    relaxation: str = "wtg",
+    input_bound: Sequence[float] | None = None,
+    inside: Sequence[float] | None = None,
+    shape: Sequence[float] | None = None,
+    margin: float = 1e-5,
+    least_scale_from: ArrayLike | None = None,
+    solver: str = "CLARABEL",
+) -> DescriptorDesign:
     """Solve the descriptor PDC LMIs (module docstring) and re-check them in numpy.
 
     Parameters
@@ -193,7 +221,9 @@ def design_descriptor_pdc(model: DescriptorModel, alpha: float = 0.0, *,
     X1 = ops.variable("X1", (n, n), symmetric=True)
     X3 = ops.variable("X3", (n, n))
     X4 = ops.variable("X4", (n, n))
-    M = [[ops.variable(f"M{j + 1},{k + 1}", (m, n)) for k in range(s)] for j in range(r)]
+    M = [
+        [ops.variable(f"M{j + 1},{k + 1}", (m, n)) for k in range(s)] for j in range(r)
+    ]
     gamma = None
     if model.uncertainty is not None:
         gamma = ops.variable("gamma", (model.uncertainty.channels, 1), nonneg=True)
@@ -202,9 +232,20 @@ def design_descriptor_pdc(model: DescriptorModel, alpha: float = 0.0, *,
         if input_bound is None:
             raise ValueError("least_scale_from needs input_bound (the limits to scale)")
         mu2 = ops.variable("mu2", (1, 1), nonneg=True)
-    strict, bounds = _blocks(model, (X1, X3, X4, M, gamma), ops, alpha, relaxation,
-                             input_bound, inside, least_scale_from, mu2)
-    cons = [ops.expr((b + b.T) / 2) << -margin * np.eye(b.shape[0]) for b in strict.values()]
+    strict, bounds = _blocks(
+        model,
+        (X1, X3, X4, M, gamma),
+        ops,
+        alpha,
+        relaxation,
+        input_bound,
+        inside,
+        least_scale_from,
+        mu2,
+    )
+    cons = [
+        ops.expr((b + b.T) / 2) << -margin * np.eye(b.shape[0]) for b in strict.values()
+    ]
     cons += [ops.expr((b + b.T) / 2) << 0 for b in bounds.values()]
     X1e = ops.expr(X1)
     cons.append(X1e >> margin * np.eye(n))
@@ -225,10 +266,14 @@ def design_descriptor_pdc(model: DescriptorModel, alpha: float = 0.0, *,
         prob.solve(solver=solver)
         status = prob.status
     except cp.error.SolverError as err:
-        raise LMINumericalError(f"solver_error: {err}", "the descriptor solve failed") from None
+        raise LMINumericalError(
+            f"solver_error: {err}", "the descriptor solve failed"
+        ) from None
     elapsed = _time.perf_counter() - t0
     if status == "infeasible":
-        raise InfeasibleLMI(status, [], float("nan"), "not diagnosed for descriptor problems")
+        raise InfeasibleLMI(
+            status, [], float("nan"), "not diagnosed for descriptor problems"
+        )
     if status not in ("optimal", "optimal_inaccurate"):
         raise LMINumericalError(status, "the descriptor solve did not converge")
     val = {k: np.asarray(v.value, float) for k, v in ops.variables.items()}
@@ -236,23 +281,43 @@ def design_descriptor_pdc(model: DescriptorModel, alpha: float = 0.0, *,
     Mv = [[val[f"M{j + 1},{k + 1}"] for k in range(s)] for j in range(r)]
     g = None if gamma is None else np.ravel(val["gamma"])
     mu2v = None if mu2 is None else float(np.ravel(val["mu2"])[0])
-    nstrict, nbounds = _blocks(model, (Xv, val["X3"], val["X4"], Mv, g), NumpyOps(
-        {k: np.asarray(v.value, float) for k, v in ops.slack.items()}), alpha, relaxation,
-        input_bound, inside, least_scale_from, mu2v)
-    lam = {k: float(np.linalg.eigvalsh((b + b.T) / 2).max()) for k, b in nstrict.items()}
-    lam_b = {k: float(np.linalg.eigvalsh((b + b.T) / 2).max()) for k, b in nbounds.items()}
-    ok = (max(lam.values()) < -1e-2 * margin and np.linalg.eigvalsh(Xv).min() > 0
-          and all(v <= 1e-7 * (1 + np.abs(nbounds[k]).max()) for k, v in lam_b.items()))
-    F = np.array([[np.linalg.solve(Xv, Mv[j][k].T).T for k in range(s)] for j in range(r)])
+    nstrict, nbounds = _blocks(
+        model,
+        (Xv, val["X3"], val["X4"], Mv, g),
+        NumpyOps({k: np.asarray(v.value, float) for k, v in ops.slack.items()}),
+        alpha,
+        relaxation,
+        input_bound,
+        inside,
+        least_scale_from,
+        mu2v,
+    )
+    lam = {
+        k: float(np.linalg.eigvalsh((b + b.T) / 2).max()) for k, b in nstrict.items()
+    }
+    lam_b = {
+        k: float(np.linalg.eigvalsh((b + b.T) / 2).max()) for k, b in nbounds.items()
+    }
+    ok = (
+        max(lam.values()) < -1e-2 * margin
+        and np.linalg.eigvalsh(Xv).min() > 0
+        and all(v <= 1e-7 * (1 + np.abs(nbounds[k]).max()) for k, v in lam_b.items())
+    )
+    F = np.array(
+        [[np.linalg.solve(Xv, Mv[j][k].T).T for k in range(s)] for j in range(r)]
+    )
     scale = None if mu2v is None else float(np.sqrt(max(mu2v, 0.0)))
-    design = DescriptorDesign(Xv, F, float(alpha), {**lam, **lam_b}, bool(ok), elapsed, model,
-                              scale)
+    design = DescriptorDesign(
+        Xv, F, float(alpha), {**lam, **lam_b}, bool(ok), elapsed, model, scale
+    )
     if not ok:
         raise LMINumericalError(status, "the solver's point fails the numpy re-check")
     return design
 
 
-def descriptor_frozen_check(design: DescriptorDesign, exact: Callable, states: ArrayLike):
+def descriptor_frozen_check(
+    design: DescriptorDesign, exact: Callable, states: ArrayLike
+):
     """A_cl(x)ᵀP + P A_cl(x) + 2αP at each state, A_cl = A(x) − B(x) K(x), P = X1⁻¹.
 
     ``exact`` gives the standard form x' = A(x) x + B(x) u of the true system
@@ -267,15 +332,19 @@ def descriptor_frozen_check(design: DescriptorDesign, exact: Callable, states: A
 
     x = np.atleast_2d(np.asarray(states, float))
     A, B = exact(x)
-    vals = _lyapunov_value(A - B @ design.gain(x), design.lyapunov, design.alpha, "continuous")
+    vals = _lyapunov_value(
+        A - B @ design.gain(x), design.lyapunov, design.alpha, "continuous"
+    )
     k = int(np.argmax(vals))
     return WorstCase(float(vals[k]), x[k], vals)
 
 
-def descriptor_vertex_loops(design: DescriptorDesign, period: float | None = None
-                            ) -> tuple[float, float]:
+def descriptor_vertex_loops(
+    design: DescriptorDesign, period: float | None = None
+) -> tuple[float, float]:
     """Fastest mode |λ| of the vertex loops E_k⁻¹(A_i − B_i F_ik), and their largest
-    zero-order-hold spectral radius at ``period`` (nan if not given)."""
+    zero-order-hold spectral radius at ``period`` (nan if not given).
+    """
     import control
 
     m = design.model
@@ -284,11 +353,14 @@ def descriptor_vertex_loops(design: DescriptorDesign, period: float | None = Non
         for k in range(len(m.E)):
             A = np.linalg.solve(m.E[k], m.A[i])
             B = np.linalg.solve(m.E[k], m.B[i])
-            fastest = max(fastest, float(np.abs(np.linalg.eigvals(A - B @ design.F[i, k])).max()))
+            fastest = max(
+                fastest, float(np.abs(np.linalg.eigvals(A - B @ design.F[i, k])).max())
+            )
             if period is not None:
                 n, mm = B.shape
-                sysd = control.sample_system(control.ss(A, B, np.eye(n), np.zeros((n, mm))),
-                                             period, method="zoh")
+                sysd = control.sample_system(
+                    control.ss(A, B, np.eye(n), np.zeros((n, mm))), period, method="zoh"
+                )
                 Acl = np.asarray(sysd.A) - np.asarray(sysd.B) @ design.F[i, k]
                 radius = max(radius, float(np.abs(np.linalg.eigvals(Acl)).max()))
     return fastest, radius

@@ -16,11 +16,23 @@ from numpy.typing import ArrayLike, NDArray
 from ..uncertainty import NormBounded
 from .affine import Affine, AffineOps, AffineVar
 from .blocks import NumpyOps, Vars
-from .synthesis import (MARGIN, PDCProblem, _check_inputs, _Context, constraint_blocks,
-                        try_design)
+from .synthesis import (
+    MARGIN,
+    PDCProblem,
+    _check_inputs,
+    _Context,
+    constraint_blocks,
+    try_design,
+)
 
-__all__ = ["PhaseOne", "phase_one", "best_margin", "pairwise_feasibility",
-           "input_singularity", "largest_eigenvalues"]
+__all__ = [
+    "PhaseOne",
+    "phase_one",
+    "best_margin",
+    "pairwise_feasibility",
+    "input_singularity",
+    "largest_eigenvalues",
+]
 
 #: Box on the variables of a phase-one problem, which keeps it bounded.
 PHASE_ONE_BOX = 1e6
@@ -28,8 +40,10 @@ PHASE_ONE_BOX = 1e6
 
 def largest_eigenvalues(blocks: dict) -> dict[str, float]:
     """λ_max of the symmetric part of each numeric block."""
-    return {k: float(np.linalg.eigvalsh((np.asarray(b) + np.asarray(b).T) / 2).max())
-            for k, b in blocks.items()}
+    return {
+        k: float(np.linalg.eigvalsh((np.asarray(b) + np.asarray(b).T) / 2).max())
+        for k, b in blocks.items()
+    }
 
 
 @dataclass(frozen=True)
@@ -46,9 +60,10 @@ class PhaseOne:
     block_max_eig: dict
 
 
-def _phase_one_problem(A, B, vars_, uncertainty, relaxation, constraints, time, n, m,
-                       homogeneous, ops):
-    """min t with every strict block ⪯ t I; variables boxed by PHASE_ONE_BOX."""
+def _phase_one_problem(
+    A, B, vars_, uncertainty, relaxation, constraints, time, n, m, homogeneous, ops
+):
+    """Min t with every strict block ⪯ t I; variables boxed by PHASE_ONE_BOX."""
     import cvxpy as cp
 
     affine = isinstance(ops, AffineOps)
@@ -56,7 +71,9 @@ def _phase_one_problem(A, B, vars_, uncertainty, relaxation, constraints, time, 
     t_var = ops.variable("t", (1, 1)) if affine else cp.Variable(name="t")
     ctx = _Context(list(A), list(B), vars_, ops, relaxation, time, n, m)
     strict, bounds = constraint_blocks(ctx, uncertainty, constraints)
-    cons = [expr((b + b.T) / 2 - t_var * np.eye(b.shape[0])) << 0 for b in strict.values()]
+    cons = [
+        expr((b + b.T) / 2 - t_var * np.eye(b.shape[0])) << 0 for b in strict.values()
+    ]
     cons += [expr((b + b.T) / 2) << 0 for b in bounds.values()]
     free = [v for v in ([vars_.X] + list(vars_.M)) if not isinstance(v, np.ndarray)]
     for v in free + list(ops.slack.values()) + list(ctx.scalars.values()):
@@ -83,8 +100,11 @@ def _gamma(ops, uncertainty, multiplier):
         if multiplier == "diagonal":
             return ops.variable("gamma", (q, 1), nonneg=True)
         return np.ones((q, 1)) @ ops.variable("gamma", (1, 1), nonneg=True)
-    return (cp.Variable(q, nonneg=True) if multiplier == "diagonal"
-            else cp.Variable(nonneg=True) * np.ones(q))
+    return (
+        cp.Variable(q, nonneg=True)
+        if multiplier == "diagonal"
+        else cp.Variable(nonneg=True) * np.ones(q)
+    )
 
 
 def phase_one(prob: PDCProblem, alpha: float) -> PhaseOne:
@@ -92,8 +112,6 @@ def phase_one(prob: PDCProblem, alpha: float) -> PhaseOne:
 
     Bounds stay hard constraints; variables are boxed by ``PHASE_ONE_BOX``.
     """
-    import cvxpy as cp
-
     n, m, r = prob.n, prob.m, prob.r
     A, B = prob._numeric_vertices()
     ops = AffineOps()
@@ -101,9 +119,19 @@ def phase_one(prob: PDCProblem, alpha: float) -> PhaseOne:
     M = [ops.variable(f"M{i + 1}", (m, n)) for i in range(r)]
     gamma = _gamma(ops, prob.uncertainty, prob.multiplier)
     vars_ = Vars(X, M, gamma, prob._decay_value(alpha))
-    problem, ops, ctx = _phase_one_problem(A, B, vars_, prob.uncertainty, prob.relaxation,
-                                           prob.constraints, prob.time, n, m,
-                                           prob.homogeneous, ops)
+    problem, ops, ctx = _phase_one_problem(
+        A,
+        B,
+        vars_,
+        prob.uncertainty,
+        prob.relaxation,
+        prob.constraints,
+        prob.time,
+        n,
+        m,
+        prob.homogeneous,
+        ops,
+    )
     return _finish(problem, ops, ctx, prob.solver, A, B, vars_, prob)
 
 
@@ -126,12 +154,17 @@ def _finish(problem, ops, ctx, solver, A, B, vars_, spec) -> PhaseOne:
         return np.asarray(v.value, float)
 
     slack = {k: np.asarray(v.value, float) for k, v in ops.slack.items()}
-    slack.update({k: float(np.ravel(np.asarray(v.value, float))[0])
-                  for k, v in ctx.scalars.items()})
+    slack.update(
+        {
+            k: float(np.ravel(np.asarray(v.value, float))[0])
+            for k, v in ctx.scalars.items()
+        }
+    )
     gamma = None if vars_.gamma is None else np.ravel(val(vars_.gamma))
     num = Vars(val(vars_.X), [val(Mi) for Mi in vars_.M], gamma, vars_.decay)
-    nctx = _Context(list(A), list(B), num, NumpyOps(slack), spec.relaxation, spec.time,
-                    ctx.n, ctx.m)
+    nctx = _Context(
+        list(A), list(B), num, NumpyOps(slack), spec.relaxation, spec.time, ctx.n, ctx.m
+    )
     strict, _ = constraint_blocks(nctx, spec.uncertainty, spec.constraints)
     lam = largest_eigenvalues(strict)
     eps = getattr(spec, "eps", 1e-4)
@@ -149,20 +182,28 @@ class _Spec:
     eps: float = 1e-4
 
 
-def best_margin(vertices, X: ArrayLike, F: ArrayLike, alpha: float, *,
-                uncertainty: NormBounded | None = None, relaxation: str = "wtg",
-                multiplier: str = "diagonal", time: str = "continuous",
-                solver: str = "CLARABEL") -> PhaseOne:
+def best_margin(
+    vertices,
+    X: ArrayLike,
+    F: ArrayLike,
+    alpha: float,
+    *,
+    uncertainty: NormBounded | None = None,
+    relaxation: str = "wtg",
+    multiplier: str = "diagonal",
+    time: str = "continuous",
+    solver: str = "CLARABEL",
+) -> PhaseOne:
     """Audit given X and gains F: the best largest block eigenvalue over Γ and slack.
 
     With X and M_i = F_i X fixed, only the multipliers (and the relaxation's
     slack matrices) are free. A negative ``worst`` means that the given
     design satisfies the LMIs at this α.
     """
-    import cvxpy as cp
-
     vertices = [(np.asarray(A, float), np.asarray(B, float)) for A, B in vertices]
-    n, m = _check_inputs(vertices, uncertainty, solver, relaxation, time, multiplier, "trace")
+    n, m = _check_inputs(
+        vertices, uncertainty, solver, relaxation, time, multiplier, "trace"
+    )
     X = np.asarray(X, float)
     M = [np.asarray(Fi, float) @ X for Fi in F]
     A = np.array([a for a, _ in vertices])
@@ -170,17 +211,30 @@ def best_margin(vertices, X: ArrayLike, F: ArrayLike, alpha: float, *,
     decay = 2 * alpha if time == "continuous" else float(np.exp(-2 * alpha))
     spec = _Spec(uncertainty, relaxation, time, (), multiplier)
     if uncertainty is None and relaxation in ("wtg", "tuan"):
-        ctx = _Context(list(A), list(B), Vars(X, M, None, decay), NumpyOps(), relaxation,
-                       time, n, m)
+        ctx = _Context(
+            list(A),
+            list(B),
+            Vars(X, M, None, decay),
+            NumpyOps(),
+            relaxation,
+            time,
+            n,
+            m,
+        )
         strict, _ = constraint_blocks(ctx, None, ())
         lam = largest_eigenvalues(strict)
-        return PhaseOne("evaluated", max(lam.values()),
-                        [k for k, v in lam.items() if v >= -MARGIN * 1e-4], lam)
+        return PhaseOne(
+            "evaluated",
+            max(lam.values()),
+            [k for k, v in lam.items() if v >= -MARGIN * 1e-4],
+            lam,
+        )
     ops = AffineOps()
     gamma = _gamma(ops, uncertainty, multiplier)
     vars_ = Vars(X, M, gamma, decay)
-    problem, ops, ctx = _phase_one_problem(A, B, vars_, uncertainty, relaxation, (), time,
-                                           n, m, False, ops)
+    problem, ops, ctx = _phase_one_problem(
+        A, B, vars_, uncertainty, relaxation, (), time, n, m, False, ops
+    )
     return _finish(problem, ops, ctx, solver.upper(), A, B, vars_, spec)
 
 
@@ -201,8 +255,9 @@ def pairwise_feasibility(vertices, alpha: float = 0.0, **kwargs) -> NDArray:
     return out
 
 
-def input_singularity(B: ArrayLike, samples: int = 20000, seed: int = 0
-                      ) -> tuple[float, NDArray]:
+def input_singularity(
+    B: ArrayLike, samples: int = 20000, seed: int = 0
+) -> tuple[float, NDArray]:
     """Smallest det of the blended lower input block Σ h_i B_i over the simplex.
 
     For a mechanical system in the state [q, q̇] the lower m×m block of B is
@@ -225,10 +280,16 @@ def input_singularity(B: ArrayLike, samples: int = 20000, seed: int = 0
     B = np.asarray(B, float)
     r, _, m = B.shape
     rng = np.random.default_rng(seed)
-    cand = np.concatenate([np.eye(r),
-                           [(np.eye(r)[i] + np.eye(r)[j]) / 2
-                            for i, j in itertools.combinations(range(r), 2)],
-                           rng.dirichlet(np.ones(r), samples)])
+    cand = np.concatenate(
+        [
+            np.eye(r),
+            [
+                (np.eye(r)[i] + np.eye(r)[j]) / 2
+                for i, j in itertools.combinations(range(r), 2)
+            ],
+            rng.dirichlet(np.ones(r), samples),
+        ]
+    )
     det = np.linalg.det(np.tensordot(cand, B[:, -m:, :], axes=(1, 0)))
     k = int(np.argmin(det))
     return float(det[k]), cand[k]

@@ -26,8 +26,9 @@ and returns the blocks that must all be negative definite, keyed by a
 from __future__ import annotations
 
 import itertools
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
 
 __all__ = ["Relaxation", "RELAXATIONS", "register", "get_relaxation", "relax_family"]
 
@@ -59,11 +60,13 @@ RELAXATIONS: dict[str, Relaxation] = {}
 
 def register(name: str, citation: str) -> Callable[[Builder], Builder]:
     """Decorator: register ``build`` as the relaxation ``name``."""
+
     def wrap(build: Builder) -> Builder:
         if name in RELAXATIONS:
             raise ValueError(f"relaxation {name!r} is already registered")
         RELAXATIONS[name] = Relaxation(name, build, citation)
         return build
+
     return wrap
 
 
@@ -72,12 +75,14 @@ def get_relaxation(name: str) -> Relaxation:
     try:
         return RELAXATIONS[name]
     except KeyError:
-        raise ValueError(f"unknown relaxation {name!r}; registered: "
-                         f"{', '.join(RELAXATIONS)}") from None
+        raise ValueError(
+            f"unknown relaxation {name!r}; registered: {', '.join(RELAXATIONS)}"
+        ) from None
 
 
-def relax_family(family: Callable[[int, int], Block], r: int, relaxation: str, ops,
-                 prefix: str = "") -> dict[str, Block]:
+def relax_family(
+    family: Callable[[int, int], Block], r: int, relaxation: str, ops, prefix: str = ""
+) -> dict[str, Block]:
     """Apply the relaxation ``relaxation`` to the pair family ``family`` of r rules.
 
     Each Υ_ij is built once; block names carry ``prefix``.
@@ -168,7 +173,9 @@ def liu_zhang(Y, r, k, ops, prefix=""):
     return _kim_lee_like(Y, r, k, ops, prefix, symmetric_offdiag=False)
 
 
-@register("fang", "Fang, Liu, Kau, Hong & Lee (2006), IEEE TFS 14(3):386-397, Theorem 5")
+@register(
+    "fang", "Fang, Liu, Kau, Hong & Lee (2006), IEEE TFS 14(3):386-397, Theorem 5"
+)
 def fang(Y, r, k, ops, prefix=""):
     """Triple-index slack: multiply the double sum by Σ_l h_l = 1.
 
@@ -191,5 +198,7 @@ def fang(Y, r, k, ops, prefix=""):
         lhs = sum(Y(a, b) - Xs[a, b, c] for a, b, c in orders)
         out["triple " + ",".join(str(t + 1) for t in trip)] = lhs
     for l in range(r):
-        out[f"slack {l + 1}"] = ops.bmat([[Xs[i, j, l] for j in range(r)] for i in range(r)])
+        out[f"slack {l + 1}"] = ops.bmat(
+            [[Xs[i, j, l] for j in range(r)] for i in range(r)]
+        )
     return out

@@ -22,8 +22,9 @@ Otherwise (input bounds, ellipsoids) X ⪰ EPS_SCALED·I and strict blocks
 from __future__ import annotations
 
 import time as _time
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -35,10 +36,23 @@ from .blocks import CvxpyOps, NumpyOps, Vars, lyapunov_family
 from .constraints import Constraint, GainBound, InsideBox
 from .relaxations import get_relaxation, relax_family
 
-__all__ = ["InfeasibleLMI", "LMINumericalError", "DecayRateUnbounded", "PDCDesign",
-           "VerificationReport", "Outcome", "PDCProblem", "design_pdc", "try_design",
-           "max_decay_rate", "constraint_blocks", "EPS", "EPS_SCALED", "MARGIN",
-           "OBJECTIVES"]
+__all__ = [
+    "InfeasibleLMI",
+    "LMINumericalError",
+    "DecayRateUnbounded",
+    "PDCDesign",
+    "VerificationReport",
+    "Outcome",
+    "PDCProblem",
+    "design_pdc",
+    "try_design",
+    "max_decay_rate",
+    "constraint_blocks",
+    "EPS",
+    "EPS_SCALED",
+    "MARGIN",
+    "OBJECTIVES",
+]
 
 #: Strict margin when X ⪰ I normalises the problem.
 EPS = 1e-4
@@ -72,11 +86,18 @@ class InfeasibleLMI(RuntimeError):
     """
 
     def __init__(self, status: str, violated: Sequence[str], worst: float, hint: str):
-        self.status, self.violated, self.worst, self.hint = status, list(violated), worst, hint
+        self.status, self.violated, self.worst, self.hint = (
+            status,
+            list(violated),
+            worst,
+            hint,
+        )
         shown = ", ".join(self.violated[:8]) + (" …" if len(self.violated) > 8 else "")
-        super().__init__(f"PDC LMIs infeasible (solver status: {status}); violated at the "
-                         f"phase-one point: {shown or 'not diagnosed'} (largest eigenvalue "
-                         f"{worst:.3g}). Hint: {hint}")
+        super().__init__(
+            f"PDC LMIs infeasible (solver status: {status}); violated at the "
+            f"phase-one point: {shown or 'not diagnosed'} (largest eigenvalue "
+            f"{worst:.3g}). Hint: {hint}"
+        )
 
 
 class LMINumericalError(RuntimeError):
@@ -93,8 +114,10 @@ class LMINumericalError(RuntimeError):
 
     def __init__(self, status: str, reason: str, worst: float = float("nan")):
         self.status, self.reason, self.worst = status, reason, worst
-        super().__init__(f"numerical failure (solver status: {status}): {reason}. Try "
-                         "another solver, rescale the model, or relax the constraints.")
+        super().__init__(
+            f"numerical failure (solver status: {status}): {reason}. Try "
+            "another solver, rescale the model, or relax the constraints."
+        )
 
 
 class DecayRateUnbounded(RuntimeError):
@@ -109,10 +132,12 @@ class DecayRateUnbounded(RuntimeError):
 
     def __init__(self, alpha_max: float, design: PDCDesign):
         self.alpha_max, self.design = alpha_max, design
-        super().__init__(f"the LMIs are feasible at alpha = {alpha_max:g}, the largest "
-                         "tried: the decay rate is not bounded by these conditions. Bound "
-                         "the gains or the input (GainBound, InputBound) or the poles "
-                         "(DiskPoles) to make the maximum finite.")
+        super().__init__(
+            f"the LMIs are feasible at alpha = {alpha_max:g}, the largest "
+            "tried: the decay rate is not bounded by these conditions. Bound "
+            "the gains or the input (GainBound, InputBound) or the poles "
+            "(DiskPoles) to make the maximum finite."
+        )
 
 
 @dataclass(frozen=True)
@@ -230,16 +255,18 @@ class PDCDesign:
         return np.tensordot(self.model.memberships(x), self.F, axes=(-1, 0))
 
     def control(self, x: ArrayLike) -> NDArray:
-        """u = −Σ h_i(x) F_i x, with the memberships of :attr:`model`."""
+        """U = −Σ h_i(x) F_i x, with the memberships of :attr:`model`."""
         x = np.asarray(x, float)
         return -np.einsum("...ij,...j->...i", self.gain(x), x)
 
     def control_law(self, memberships):
         """The PDC law x -> −Σ h_i(x) F_i x for memberships given as a callable."""
+
         def law(x):
             x = np.asarray(x, float)
             K = np.tensordot(memberships(x), self.F, axes=(-1, 0))
             return -np.einsum("...ij,...j->...i", K, x)
+
         return law
 
 
@@ -263,8 +290,9 @@ def _is_expression(a) -> bool:
     return hasattr(a, "is_dpp") or type(a).__module__.startswith("cvxpy")
 
 
-def _check_inputs(vertices, uncertainty, solver, relaxation, time, multiplier,
-                  objective) -> tuple[int, int]:
+def _check_inputs(
+    vertices, uncertainty, solver, relaxation, time, multiplier, objective
+) -> tuple[int, int]:
     if len(vertices) == 0:
         raise ValueError("no vertex systems: give at least one (A_i, B_i)")
     n = m = None
@@ -280,25 +308,38 @@ def _check_inputs(vertices, uncertainty, solver, relaxation, time, multiplier,
         if n is None:
             n, m = sa[0], sb[1]
         if sa != (n, n) or sb != (n, m):
-            raise ValueError(f"vertex {i}: A has shape {sa} and B {sb}; expected "
-                             f"({n}, {n}) and ({n}, {m}) as for vertex 1")
+            raise ValueError(
+                f"vertex {i}: A has shape {sa} and B {sb}; expected "
+                f"({n}, {n}) and ({n}, {m}) as for vertex 1"
+            )
         for name, mat in (("A", A), ("B", B)):
-            if not _is_expression(mat) and not np.all(np.isfinite(np.asarray(mat, float))):
-                raise ValueError(f"vertex {i}: {name} has a non-finite entry (NaN or inf)")
+            if not _is_expression(mat) and not np.all(
+                np.isfinite(np.asarray(mat, float))
+            ):
+                raise ValueError(
+                    f"vertex {i}: {name} has a non-finite entry (NaN or inf)"
+                )
     if uncertainty is not None and uncertainty.H.shape[0] != n:
-        raise ValueError(f"uncertainty: H has {uncertainty.H.shape[0]} rows, the state has {n}")
+        raise ValueError(
+            f"uncertainty: H has {uncertainty.H.shape[0]} rows, the state has {n}"
+        )
     if time not in ("continuous", "discrete"):
         raise ValueError(f"time must be 'continuous' or 'discrete', got {time!r}")
     if multiplier not in ("diagonal", "scalar"):
-        raise ValueError(f"multiplier must be 'diagonal' or 'scalar', got {multiplier!r}")
+        raise ValueError(
+            f"multiplier must be 'diagonal' or 'scalar', got {multiplier!r}"
+        )
     if objective not in OBJECTIVES:
         raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
     get_relaxation(relaxation)
     import cvxpy as cp
+
     installed = cp.installed_solvers()
     if solver.upper() not in installed:
-        raise ValueError(f"solver {solver!r} is not installed; installed solvers: "
-                         f"{', '.join(installed)}")
+        raise ValueError(
+            f"solver {solver!r} is not installed; installed solvers: "
+            f"{', '.join(installed)}"
+        )
     return n, m
 
 
@@ -328,6 +369,7 @@ class _Context:
                 self.scalars[name] = self.ops.variable(name, (1, 1), nonneg=True)
             else:
                 import cvxpy as cp
+
                 self.scalars[name] = cp.Variable(nonneg=True, name=name)
         return self.scalars[name]
 
@@ -343,7 +385,9 @@ def constraint_blocks(ctx: _Context, uncertainty, constraints) -> tuple[dict, di
 
 
 def _homogeneous(constraints, objective) -> bool:
-    return objective in ("trace", "feasibility") and all(c.homogeneous for c in constraints)
+    return objective in ("trace", "feasibility") and all(
+        c.homogeneous for c in constraints
+    )
 
 
 # --------------------------------------------------------------------------
@@ -377,11 +421,20 @@ class PDCProblem:
         scales up; by default the InsideBox limits.
     """
 
-    def __init__(self, system, *, uncertainty: NormBounded | None = None,
-                 relaxation: str = "wtg", multiplier: str = "diagonal",
-                 constraints: Sequence[Constraint] = (), objective: str = "trace",
-                 time: str = "continuous", solver: str = "CLARABEL",
-                 margin: float | None = None, shape: Sequence[float] | None = None):
+    def __init__(
+        self,
+        system,
+        *,
+        uncertainty: NormBounded | None = None,
+        relaxation: str = "wtg",
+        multiplier: str = "diagonal",
+        constraints: Sequence[Constraint] = (),
+        objective: str = "trace",
+        time: str = "continuous",
+        solver: str = "CLARABEL",
+        margin: float | None = None,
+        shape: Sequence[float] | None = None,
+    ):
         import cvxpy as cp
 
         self.model = system if isinstance(system, SectorModel) else None
@@ -390,30 +443,58 @@ class PDCProblem:
             uncertainty = self.model.uncertainty
         if uncertainty is not None and uncertainty.channels == 0:
             uncertainty = None
-        n, m = _check_inputs(vertices, uncertainty, solver, relaxation, time, multiplier,
-                             objective)
-        self.vertices = [(A if _is_expression(A) else np.asarray(A, float),
-                          B if _is_expression(B) else np.asarray(B, float)) for A, B in vertices]
-        self.uncertainty, self.relaxation, self.multiplier = uncertainty, relaxation, multiplier
+        n, m = _check_inputs(
+            vertices, uncertainty, solver, relaxation, time, multiplier, objective
+        )
+        self.vertices = [
+            (
+                A if _is_expression(A) else np.asarray(A, float),
+                B if _is_expression(B) else np.asarray(B, float),
+            )
+            for A, B in vertices
+        ]
+        self.uncertainty, self.relaxation, self.multiplier = (
+            uncertainty,
+            relaxation,
+            multiplier,
+        )
         self.constraints, self.objective = tuple(constraints), objective
         self.time, self.solver = time, solver.upper()
         self.homogeneous = _homogeneous(self.constraints, objective)
-        self.eps = margin if margin is not None else (EPS if self.homogeneous else EPS_SCALED)
-        if objective == "ellipsoid" and not any(isinstance(c, InsideBox)
-                                                for c in self.constraints):
-            raise ValueError("objective 'ellipsoid' needs an InsideBox constraint: it "
-                             "maximises s with X ⪰ s·diag(l²), l the box limits")
+        self.eps = (
+            margin if margin is not None else (EPS if self.homogeneous else EPS_SCALED)
+        )
+        if objective == "ellipsoid" and not any(
+            isinstance(c, InsideBox) for c in self.constraints
+        ):
+            raise ValueError(
+                "objective 'ellipsoid' needs an InsideBox constraint: it "
+                "maximises s with X ⪰ s·diag(l²), l the box limits"
+            )
         if objective == "input_bound" and not any(
-                getattr(c, "mu", 0) is None for c in self.constraints):
-            raise ValueError("objective 'input_bound' needs an InputBound(mu=None) constraint")
+            getattr(c, "mu", 0) is None for c in self.constraints
+        ):
+            raise ValueError(
+                "objective 'input_bound' needs an InputBound(mu=None) constraint"
+            )
 
         r = len(vertices)
         self.decay = cp.Parameter(nonneg=True, name="decay")
         numeric = not any(_is_expression(a) for pair in self.vertices for a in pair)
         self.ops = AffineOps() if numeric else CvxpyOps()
-        self.vars, self._gamma_var = self._variables(n, m, r, uncertainty, multiplier, numeric)
-        ctx = _Context([A for A, _ in self.vertices], [B for _, B in self.vertices],
-                       self.vars, self.ops, relaxation, time, n, m)
+        self.vars, self._gamma_var = self._variables(
+            n, m, r, uncertainty, multiplier, numeric
+        )
+        ctx = _Context(
+            [A for A, _ in self.vertices],
+            [B for _, B in self.vertices],
+            self.vars,
+            self.ops,
+            relaxation,
+            time,
+            n,
+            m,
+        )
         strict, bounds = constraint_blocks(ctx, uncertainty, self.constraints)
         self._scalars = ctx.scalars
         self.strict_names = frozenset(strict) | {"X"}
@@ -421,7 +502,10 @@ class PDCProblem:
         if numeric:
             self.ops.decay = self.decay
         I = np.eye(n)
-        cons = [expr((b + b.T) / 2) << -self.eps * np.eye(b.shape[0]) for b in strict.values()]
+        cons = [
+            expr((b + b.T) / 2) << -self.eps * np.eye(b.shape[0])
+            for b in strict.values()
+        ]
         cons += [expr((b + b.T) / 2) << 0 for b in bounds.values()]
         X = expr(self.vars.X)
         cons.append(X >> (I if self.homogeneous else self.eps * I))
@@ -455,16 +539,25 @@ class PDCProblem:
             M = [ops.variable(f"M{i + 1}", (m, n)) for i in range(r)]
             g = None
             if q:
-                g = ops.variable("gamma", (q, 1) if multiplier == "diagonal" else (1, 1),
-                                 nonneg=True)
-            gamma = None if g is None else (g if multiplier == "diagonal" else np.ones((q, 1)) @ g)
+                g = ops.variable(
+                    "gamma", (q, 1) if multiplier == "diagonal" else (1, 1), nonneg=True
+                )
+            gamma = (
+                None
+                if g is None
+                else (g if multiplier == "diagonal" else np.ones((q, 1)) @ g)
+            )
             return Vars(X, M, gamma, ops.decay_ref), g
         X = cp.Variable((n, n), symmetric=True, name="X")
         M = [cp.Variable((m, n), name=f"M{i + 1}") for i in range(r)]
         g = None
         if q:
-            g = cp.Variable(q if multiplier == "diagonal" else (), nonneg=True, name="gamma")
-        gamma = None if g is None else (g if multiplier == "diagonal" else g * np.ones(q))
+            g = cp.Variable(
+                q if multiplier == "diagonal" else (), nonneg=True, name="gamma"
+            )
+        gamma = (
+            None if g is None else (g if multiplier == "diagonal" else g * np.ones(q))
+        )
         return Vars(X, M, gamma, self.decay), g
 
     def compile(self) -> float:
@@ -488,8 +581,11 @@ class PDCProblem:
     def _numeric_vertices(self) -> tuple[NDArray, NDArray]:
         def num(a):
             return np.asarray(a.value if _is_expression(a) else a, float)
-        return (np.array([num(A) for A, _ in self.vertices]),
-                np.array([num(B) for _, B in self.vertices]))
+
+        return (
+            np.array([num(A) for A, _ in self.vertices]),
+            np.array([num(B) for _, B in self.vertices]),
+        )
 
     def _run(self, alpha: float, solver_options: dict) -> tuple[str, float]:
         import cvxpy as cp
@@ -512,7 +608,9 @@ class PDCProblem:
         X = np.asarray(self.vars.X.value, float)
         X = (X + X.T) / 2
         M = np.array([np.asarray(Mi.value, float) for Mi in self.vars.M])
-        F = np.linalg.solve(X, M.transpose(0, 2, 1)).transpose(0, 2, 1)   # M X⁻¹, X symmetric
+        F = np.linalg.solve(X, M.transpose(0, 2, 1)).transpose(
+            0, 2, 1
+        )  # M X⁻¹, X symmetric
         if self._gamma_var is None:
             gamma = np.zeros(0)
         else:
@@ -520,15 +618,40 @@ class PDCProblem:
             q = self.uncertainty.channels
             gamma = g if g.size == q else np.full(q, g[0])
         slack = {k: np.asarray(v.value, float) for k, v in self.ops.slack.items()}
-        slack.update({k: float(np.ravel(np.asarray(v.value, float))[0])
-                      for k, v in self._scalars.items()})
-        d = PDCDesign(X, M, F, gamma, float(alpha), A, B, self.uncertainty, self.relaxation,
-                      self.multiplier, self.time, self.constraints, slack, status, elapsed,
-                      self.model)
+        slack.update(
+            {
+                k: float(np.ravel(np.asarray(v.value, float))[0])
+                for k, v in self._scalars.items()
+            }
+        )
+        d = PDCDesign(
+            X,
+            M,
+            F,
+            gamma,
+            float(alpha),
+            A,
+            B,
+            self.uncertainty,
+            self.relaxation,
+            self.multiplier,
+            self.time,
+            self.constraints,
+            slack,
+            status,
+            elapsed,
+            self.model,
+        )
         return _replace_report(d, verify(d, margin=MARGIN * self.eps))
 
-    def solve(self, alpha: float = 0.0, *, diagnose: bool = True,
-              values: dict | None = None, **solver_options) -> PDCDesign:
+    def solve(
+        self,
+        alpha: float = 0.0,
+        *,
+        diagnose: bool = True,
+        values: dict | None = None,
+        **solver_options,
+    ) -> PDCDesign:
         """Solve at decay rate ``alpha`` and return the verified design.
 
         Parameters
@@ -547,8 +670,10 @@ class PDCProblem:
         known = self.parameters
         for name, v in (values or {}).items():
             if name not in known:
-                raise ValueError(f"unknown parameter {name!r}; the problem has "
-                                 f"{sorted(known) or 'none'}")
+                raise ValueError(
+                    f"unknown parameter {name!r}; the problem has "
+                    f"{sorted(known) or 'none'}"
+                )
             known[name].value = v
         status, elapsed = self._run(alpha, solver_options)
         if status in ("optimal", "optimal_inaccurate"):
@@ -556,14 +681,18 @@ class PDCProblem:
             if design.report.certified:
                 return design
             name, lam = design.report.worst
-            reason = (f"the solver's point fails the numpy re-check (block {name!r}: "
-                      f"largest eigenvalue {lam:.3g})")
+            reason = (
+                f"the solver's point fails the numpy re-check (block {name!r}: "
+                f"largest eigenvalue {lam:.3g})"
+            )
         elif status.startswith("solver_error"):
             reason = "the solver stopped with an error"
         else:
             reason = f"the solver returned {status!r}"
         if status == "infeasible" and not diagnose:
-            raise InfeasibleLMI(status, [], float("nan"), "not diagnosed (diagnose=False)")
+            raise InfeasibleLMI(
+                status, [], float("nan"), "not diagnosed (diagnose=False)"
+            )
         if not diagnose:
             raise LMINumericalError(status, reason)
         from .diagnostics import phase_one
@@ -571,26 +700,52 @@ class PDCProblem:
         p1 = phase_one(self, alpha)
         if p1.status not in ("optimal", "optimal_inaccurate"):
             if status == "infeasible":
-                raise InfeasibleLMI(status, [], float("nan"), "the phase-one problem failed "
-                                    f"too ({p1.status}); the verdict rests on the solver")
-            raise LMINumericalError(status, f"{reason}; the phase-one problem failed too "
-                                    f"({p1.status})")
+                raise InfeasibleLMI(
+                    status,
+                    [],
+                    float("nan"),
+                    "the phase-one problem failed "
+                    f"too ({p1.status}); the verdict rests on the solver",
+                )
+            raise LMINumericalError(
+                status, f"{reason}; the phase-one problem failed too ({p1.status})"
+            )
         if status == "infeasible" or p1.worst > MARGIN * self.eps:
-            raise InfeasibleLMI(status, p1.violated, p1.worst,
-                                _hint(p1.violated, self.r, self.relaxation))
+            raise InfeasibleLMI(
+                status,
+                p1.violated,
+                p1.worst,
+                _hint(p1.violated, self.r, self.relaxation),
+            )
         if p1.worst < -MARGIN * self.eps:
-            raise LMINumericalError(status, f"{reason}; the conditions are feasible (phase-one "
-                                    f"value {p1.worst:.3g}), so the solve itself failed: check "
-                                    "that the objective is bounded", p1.worst)
-        raise LMINumericalError(status, f"{reason}; the phase-one value {p1.worst:.3g} is too "
-                                "close to zero to prove infeasibility", p1.worst)
+            raise LMINumericalError(
+                status,
+                f"{reason}; the conditions are feasible (phase-one "
+                f"value {p1.worst:.3g}), so the solve itself failed: check "
+                "that the objective is bounded",
+                p1.worst,
+            )
+        raise LMINumericalError(
+            status,
+            f"{reason}; the phase-one value {p1.worst:.3g} is too "
+            "close to zero to prove infeasibility",
+            p1.worst,
+        )
 
-    def try_solve(self, alpha: float = 0.0, *, diagnose: bool = False,
-                  values: dict | None = None, **solver_options) -> Outcome:
+    def try_solve(
+        self,
+        alpha: float = 0.0,
+        *,
+        diagnose: bool = False,
+        values: dict | None = None,
+        **solver_options,
+    ) -> Outcome:
         """As :meth:`solve`, but return an :class:`Outcome` instead of raising."""
         try:
-            return Outcome("certified", self.solve(alpha, diagnose=diagnose, values=values,
-                                                   **solver_options))
+            return Outcome(
+                "certified",
+                self.solve(alpha, diagnose=diagnose, values=values, **solver_options),
+            )
         except InfeasibleLMI as err:
             return Outcome("infeasible", None, err)
         except LMINumericalError as err:
@@ -599,6 +754,7 @@ class PDCProblem:
 
 def _replace_report(d: PDCDesign, report: VerificationReport) -> PDCDesign:
     from dataclasses import replace
+
     return replace(d, report=report)
 
 
@@ -607,24 +763,41 @@ def _hint(violated: list[str], r: int, relaxation: str) -> str:
     if not violated:
         return "no block stands out; lower alpha or relax the constraints"
     if ii and len(ii) == r:
-        return ("no common certificate (every vertex block is active): lower alpha, shrink "
-                "the region, tighten the uncertainty, or look for vertex input matrices "
-                "whose blend is singular (input_singularity, pairwise_feasibility)")
+        return (
+            "no common certificate (every vertex block is active): lower alpha, shrink "
+            "the region, tighten the uncertainty, or look for vertex input matrices "
+            "whose blend is singular (input_singularity, pairwise_feasibility)"
+        )
     if ii:
-        return (f"vertices {', '.join(v[3:] for v in ii)} cannot be stabilised together "
-                "with the others at this alpha: check their input matrices B_i")
+        return (
+            f"vertices {', '.join(v[3:] for v in ii)} cannot be stabilised together "
+            "with the others at this alpha: check their input matrices B_i"
+        )
     if any(not v.startswith(("ii", "pair", "triple", "slack")) for v in violated):
         return "an added constraint is active: relax the bound or the pole region"
-    return "only pair conditions fail: try a less conservative relaxation or fewer rules"
+    return (
+        "only pair conditions fail: try a less conservative relaxation or fewer rules"
+    )
 
 
 def _problem(system, kwargs) -> tuple[PDCProblem, dict]:
-    keys = ("uncertainty", "relaxation", "multiplier", "constraints", "objective", "time",
-            "solver", "margin", "shape")
+    keys = (
+        "uncertainty",
+        "relaxation",
+        "multiplier",
+        "constraints",
+        "objective",
+        "time",
+        "solver",
+        "margin",
+        "shape",
+    )
     opts = {k: kwargs.pop(k) for k in keys if k in kwargs}
     gain_bound = kwargs.pop("gain_bound", None)
     if gain_bound is not None:
-        opts["constraints"] = tuple(opts.get("constraints", ())) + (GainBound(gain_bound),)
+        opts["constraints"] = tuple(opts.get("constraints", ())) + (
+            GainBound(gain_bound),
+        )
     return PDCProblem(system, **opts), kwargs
 
 
@@ -684,8 +857,9 @@ def try_design(system, alpha: float = 0.0, **kwargs) -> Outcome:
     return prob.try_solve(alpha, **rest)
 
 
-def max_decay_rate(system, *, alpha_max: float = 100.0, tol: float = 1e-3,
-                   **kwargs) -> tuple[PDCDesign, list[tuple[float, str]]]:
+def max_decay_rate(
+    system, *, alpha_max: float = 100.0, tol: float = 1e-3, **kwargs
+) -> tuple[PDCDesign, list[tuple[float, str]]]:
     """Largest certified decay rate, by bisection on α (compiled once).
 
     A numerical failure at a trial α counts as "not certified" when the
@@ -715,7 +889,7 @@ def max_decay_rate(system, *, alpha_max: float = 100.0, tol: float = 1e-3,
 
     best = attempt(0.0)
     if best is None:
-        prob.solve(0.0, **rest)           # raises with the diagnosis
+        prob.solve(0.0, **rest)  # raises with the diagnosis
     top = attempt(alpha_max)
     if top is not None:
         raise DecayRateUnbounded(alpha_max, top)

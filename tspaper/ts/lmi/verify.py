@@ -16,21 +16,35 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .blocks import NumpyOps, Vars
 from .diagnostics import largest_eigenvalues
-from .synthesis import (BOUND_TOL, PDCDesign, VerificationReport, _Context,
-                        constraint_blocks)
+from .synthesis import (
+    BOUND_TOL,
+    PDCDesign,
+    VerificationReport,
+    _Context,
+    constraint_blocks,
+)
 
-__all__ = ["verify", "WorstCase", "simplex_check", "frozen_check", "zoh_vertices",
-           "SampledDataReport", "sampled_data_check", "sampled_certificate",
-           "closed_loop_eigenvalues",
-           "invariant_level", "lyapunov_derivative_check"]
+__all__ = [
+    "verify",
+    "WorstCase",
+    "simplex_check",
+    "frozen_check",
+    "zoh_vertices",
+    "SampledDataReport",
+    "sampled_data_check",
+    "sampled_certificate",
+    "closed_loop_eigenvalues",
+    "invariant_level",
+    "lyapunov_derivative_check",
+]
 
 
 def verify(design: PDCDesign, margin: float = 1e-6) -> VerificationReport:
@@ -40,18 +54,35 @@ def verify(design: PDCDesign, margin: float = 1e-6) -> VerificationReport:
     and every bound block has λ_max <= BOUND_TOL·(1 + its size).
     """
     n, m = design.A.shape[1], design.B.shape[2]
-    decay = 2 * design.alpha if design.time == "continuous" else np.exp(-2 * design.alpha)
-    v = Vars(design.X, list(design.M), design.gamma if design.uncertainty is not None else None,
-             decay)
-    ctx = _Context(list(design.A), list(design.B), v, NumpyOps(dict(design.slack)),
-                   design.relaxation, design.time, n, m)
+    decay = (
+        2 * design.alpha if design.time == "continuous" else np.exp(-2 * design.alpha)
+    )
+    v = Vars(
+        design.X,
+        list(design.M),
+        design.gamma if design.uncertainty is not None else None,
+        decay,
+    )
+    ctx = _Context(
+        list(design.A),
+        list(design.B),
+        v,
+        NumpyOps(dict(design.slack)),
+        design.relaxation,
+        design.time,
+        n,
+        m,
+    )
     strict, bounds = constraint_blocks(ctx, design.uncertainty, design.constraints)
     lam = largest_eigenvalues(strict)
     lam_b = largest_eigenvalues(bounds)
     sizes = {k: float(np.abs(np.asarray(b)).max()) for k, b in bounds.items()}
     x_min = float(np.linalg.eigvalsh(design.X).min())
-    ok = (x_min > margin and max(lam.values()) < -margin
-          and all(lam_b[k] <= BOUND_TOL * (1 + sizes[k]) for k in lam_b))
+    ok = (
+        x_min > margin
+        and max(lam.values()) < -margin
+        and all(lam_b[k] <= BOUND_TOL * (1 + sizes[k]) for k in lam_b)
+    )
     return VerificationReport({**lam, **lam_b}, frozenset(lam), x_min, margin, bool(ok))
 
 
@@ -111,8 +142,9 @@ def simplex_check(design: PDCDesign, samples: int = 2000, seed: int = 0) -> Wors
     return WorstCase(float(vals[k]), h[k], vals)
 
 
-def frozen_check(design: PDCDesign, exact: Callable, memberships: Callable,
-                 states: ArrayLike) -> WorstCase:
+def frozen_check(
+    design: PDCDesign, exact: Callable, memberships: Callable, states: ArrayLike
+) -> WorstCase:
     """A_cl(x)ᵀ P + P A_cl(x) + 2αP ≺ 0 on the true system, at each state.
 
     A_cl(x) = A(x) − B(x) Σ_j h_j(x) F_j with the true A(x), B(x) from
@@ -146,8 +178,9 @@ def zoh_vertices(A: ArrayLike, B: ArrayLike, period: float) -> tuple[NDArray, ND
     Phi, Gam = [], []
     for Ai, Bi in zip(np.asarray(A, float), np.asarray(B, float)):
         n, m = Bi.shape
-        sysd = control.sample_system(control.ss(Ai, Bi, np.eye(n), np.zeros((n, m))),
-                                     period, method="zoh")
+        sysd = control.sample_system(
+            control.ss(Ai, Bi, np.eye(n), np.zeros((n, m))), period, method="zoh"
+        )
         Phi.append(np.asarray(sysd.A))
         Gam.append(np.asarray(sysd.B))
     return np.array(Phi), np.array(Gam)
@@ -206,8 +239,14 @@ def sampled_data_check(design: PDCDesign, period: float) -> SampledDataReport:
     return SampledDataReport(float(period), rho, lyap)
 
 
-def sampled_certificate(design: PDCDesign, period: float, *, alpha: float | None = None,
-                        relaxation: str | None = None, solver: str = "CLARABEL"):
+def sampled_certificate(
+    design: PDCDesign,
+    period: float,
+    *,
+    alpha: float | None = None,
+    relaxation: str | None = None,
+    solver: str = "CLARABEL",
+):
     """Audit a continuous-time design on the zero-order-hold vertex model at ``period``.
 
     The discrete-time PDC conditions (``time="discrete"``) are evaluated with
@@ -234,9 +273,17 @@ def sampled_certificate(design: PDCDesign, period: float, *, alpha: float | None
     if unc is not None:
         unc = NormBounded(unc.H, period * unc.W, unc.labels)
     a = design.alpha if alpha is None else alpha
-    return best_margin(list(zip(Phi, Gam)), design.X, design.F, a * period,
-                       uncertainty=unc, relaxation=relaxation or design.relaxation,
-                       multiplier=design.multiplier, time="discrete", solver=solver)
+    return best_margin(
+        list(zip(Phi, Gam)),
+        design.X,
+        design.F,
+        a * period,
+        uncertainty=unc,
+        relaxation=relaxation or design.relaxation,
+        multiplier=design.multiplier,
+        time="discrete",
+        solver=solver,
+    )
 
 
 def closed_loop_eigenvalues(design_or_vertices, F: ArrayLike | None = None) -> NDArray:
@@ -260,8 +307,9 @@ def invariant_level(design: PDCDesign, region=None) -> float:
     return float(np.min(region.box[:, 1] ** 2 / np.diag(design.X)))
 
 
-def lyapunov_derivative_check(design: PDCDesign, closed_loop: Callable,
-                              states: ArrayLike) -> NDArray:
+def lyapunov_derivative_check(
+    design: PDCDesign, closed_loop: Callable, states: ArrayLike
+) -> NDArray:
     """V̇ + 2αV at each state, for a closed-loop right-hand side f(x).
 
     With V = xᵀ P x, the certificate claims a negative value at every
@@ -270,5 +318,6 @@ def lyapunov_derivative_check(design: PDCDesign, closed_loop: Callable,
     x = np.asarray(states, float)
     P = design.lyapunov
     fx = closed_loop(x)
-    return (2 * np.einsum("...i,ij,...j->...", x, P, fx)
-            + 2 * design.alpha * np.einsum("...i,ij,...j->...", x, P, x))
+    return 2 * np.einsum("...i,ij,...j->...", x, P, fx) + 2 * design.alpha * np.einsum(
+        "...i,ij,...j->...", x, P, x
+    )
