@@ -61,22 +61,18 @@ def reproduce(out: Path) -> dict:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from . import paper
     from .arm import comparison
     from .arm.params import PAPER_PARAMS
-    from .arm.plotting import paper_figures
     from .paper import claims
 
     out.mkdir(parents=True, exist_ok=True)
-    progress = _Progress(7)
-    computed = claims.compute(progress)
+    progress = _Progress(len(claims.claim_functions()) + 1)
+    computed = claims.compute(PAPER_PARAMS, progress)
     progress("Monte Carlo")
     setup = comparison.Setup(PAPER_PARAMS)
     mc = comparison.monte_carlo(setup, computed.fair.knob, comparison.sample_arms())
-    progress("figures")
-    figs = paper_figures(computed.runs, PAPER_PARAMS, paper.TABLE4)
     files = []
-    for name, fig in figs.items():
+    for name, fig in computed.figures.items():
         path = out / f"{name}.png"
         fig.savefig(path, dpi=100)
         plt.close(fig)

@@ -1,29 +1,52 @@
 """The reproduction scorecard: published items, our values, verdicts.
 
-The registry ``data/claims.yaml`` lists every published item with where it
-is and how to compare it; :func:`compute` recomputes our value of each from
-the package (the one code path shared by the book and ``python -m tspaper
-reproduce``); :func:`scorecard` turns both into verdicts.
+``claims.yaml`` lists every published item with where it is and how to
+compare it. Each item's value is computed by exactly one function,
+registered with :func:`claim`; the chapter cell that shows the item calls
+that function, and :func:`compute` runs them all for the scorecard and
+``python -m tspaper reproduce``. :func:`scorecard` turns values into
+verdicts.
 """
 
 from __future__ import annotations
 
+import inspect
 import warnings
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from importlib import resources
 
 import numpy as np
 
+from ..arm.params import PAPER_PARAMS
 from . import printed as paper
 
 __all__ = [
     "load_registry",
+    "claim",
+    "claim_functions",
+    "REGISTRY",
+    "Evidence",
     "compute",
-    "scorecard",
     "Computed",
+    "scorecard",
     "Verdict",
     "VERDICTS",
+    "eq2",
+    "state_space",
+    "table1",
+    "table2",
+    "table3",
+    "WEIGHT_READINGS",
+    "exact_ts",
+    "eq21_covers",
+    "theorem1",
+    "THEOREM1_RUNS",
+    "printed_gains",
+    "stability_disturbed",
+    "table4",
+    "figures",
+    "section5",
     "fair_items",
     "FAIR_BASELINE",
 ]
@@ -39,7 +62,7 @@ VERDICTS = (
 
 
 def load_registry() -> list[dict]:
-    """The claims registry, as a list of dicts (see ``data/claims.yaml``)."""
+    """Return the published items of ``claims.yaml``, as a list of dicts."""
     import yaml
 
     text = resources.files("tspaper.paper").joinpath("claims.yaml").read_text()
@@ -47,7 +70,10 @@ def load_registry() -> list[dict]:
 
 
 def _lookup(ref: str):
-    """A printed value by name: ``"TABLE4.pid.q1"`` is ``printed.TABLE4["pid"]["q1"]``."""
+    """Return a printed value by name.
+
+    ``"TABLE4.pid.q1"`` is ``printed.TABLE4["pid"]["q1"]``.
+    """
     name, *keys = ref.split(".")
     value = getattr(paper, name)
     for k in keys:
@@ -56,8 +82,10 @@ def _lookup(ref: str):
 
 
 def _published(entry: dict):
-    """The published value of an entry: from :mod:`tspaper.paper.printed`, or the
-    registry's description of a statement.
+    """Return the published value of an entry.
+
+    It comes from :mod:`tspaper.paper.printed`, or is the registry's
+    description of a statement.
     """
     if "published_from" in entry:
         table = _lookup(entry["published_from"])
@@ -70,151 +98,371 @@ def _published(entry: dict):
 
 
 def _also(entry: dict):
-    """The second printed version of a "consistent" entry."""
+    """Return the second printed version of a "consistent" entry."""
     return [_lookup(r) for r in entry["also_from"]]
 
 
 @dataclass(frozen=True)
-class Computed:
-    """What :func:`compute` returns.
+class Evidence:
+    """What a claim function returns.
 
     Attributes
     ----------
     values : dict
-        Our value of every claim, keyed by claim id; plain floats, lists,
-        booleans and strings (JSON-ready).
+        Our value of each claim the function judges, keyed by claim id
+        (JSON-ready: floats, lists, booleans, strings).
     details : dict
         Supporting numbers (JSON-ready).
-    runs : dict
-        The section-5 simulation runs (:class:`tspaper.arm.simulate.SimResult`).
-    fair : FairComparison
-        The fair comparison of :mod:`tspaper.arm.comparison`.
-
-    ``computed[claim_id]`` and ``claim_id in computed`` read :attr:`values`.
+    data : dict
+        The objects the chapter shows (models, runs, tables), by name.
     """
 
     values: dict
-    details: dict
-    runs: dict
-    fair: object
+    details: dict = field(default_factory=dict)
+    data: dict = field(default_factory=dict)
 
     def __getitem__(self, claim_id: str):
         return self.values[claim_id]
 
-    def __contains__(self, claim_id: str) -> bool:
-        return claim_id in self.values
+
+#: Claim id -> the one function that computes it (filled by :func:`claim`).
+REGISTRY: dict[str, Callable[..., Evidence]] = {}
 
 
-def compute(progress: Callable[[str], None] | None = None) -> Computed:
-    """Our value of every claim in the registry, and what supports it.
+def claim(*ids: str):
+    """Register a function as the computation of the claims ``ids``.
 
-    ``progress`` is called with a label before each stage. Clarabel's
-    "Solution may be inaccurate" warnings are silenced inside this call
-    only: every design is re-checked in numpy anyway.
+    The function takes the arm's parameters and returns an
+    :class:`Evidence` with a value for each id. Its other keyword
+    arguments are optional inputs that an earlier claim computes (their
+    names match that claim's ``data``); :func:`compute` passes them on so
+    that every design and simulation runs once.
+
+    Raises
+    ------
+    ValueError
+        If a claim id is already registered.
     """
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message="Solution may be inaccurate")
-        return _compute(progress)
+
+    def register(func):
+        for i in ids:
+            if i in REGISTRY:
+                raise ValueError(
+                    f"claim {i!r} is already computed by {REGISTRY[i].__name__}"
+                )
+            REGISTRY[i] = func
+        func.claim_ids = ids
+        return func
+
+    return register
 
 
-def _compute(progress):
-    from ..arm import comparison, dynamics, models, premises, symbolic
-    from ..arm.designs import tracking_design
-    from ..arm.params import PAPER_PARAMS as P
-    from ..ts import lmi
-    from ..ts.uncertainty import coverage
+def claim_functions() -> list[Callable[..., Evidence]]:
+    """Return the registered claim functions, each once, in registration order."""
+    return list(dict.fromkeys(REGISTRY.values()))
+
+
+def _premise_bounds(params):
+    from ..arm import premises
+
+    return premises.premise_bounds(params, premises.PAPER_REGION)
+
+
+def _paper_models(params) -> dict:
+    """Return the article's 8-rule model with both uncertainty forms."""
+    from ..arm.premises import PAPER_REGION
     from . import audit
 
-    step = progress or (lambda _label: None)
-    out: dict[str, object] = {}
+    bounds = _premise_bounds(params)
+    return {
+        form: audit.paper_reduced_model(params, PAPER_REGION, form, bounds)
+        for form in ("paper", "rigorous")
+    }
 
-    step("symbolic proofs")
-    out["eq2"] = bool(symbolic.prove_eq2())
+
+@claim("eq2")
+def eq2(params=PAPER_PARAMS) -> Evidence:
+    """Prove eq. (2), the printed equations of motion, against our Lagrangian."""
+    from ..arm import symbolic
+
+    return Evidence({"eq2": bool(symbolic.prove_eq2())})
+
+
+@claim("state_space")
+def state_space(params=PAPER_PARAMS) -> Evidence:
+    """Test each printed premise variable in x' = A(z) x + B(z) u.
+
+    ``data["rows"]`` is :func:`tspaper.arm.symbolic.corrections_table`;
+    the claim holds if no printed form leaves a residual.
+    """
+    from ..arm import symbolic
+
     rows = symbolic.corrections_table()
-    out["state_space"] = not any(r["printed_residual"] > 1e-3 for r in rows)
+    holds = not any(r["printed_residual"] > 1e-3 for r in rows)
+    return Evidence({"state_space": holds}, data={"rows": rows})
 
-    step("premise bounds and T-S models")
-    region = premises.PAPER_REGION
-    bounds = premises.premise_bounds(P, region)
-    out["table1"] = bounds[:, ::-1].tolist()  # printed order: max, min
-    m_paper = audit.paper_reduced_model(P, region, "paper", bounds)
-    lo, hi = m_paper.bounds[:, 0], m_paper.bounds[:, 1]
-    order = [
-        (lo, lo, lo),
-        (lo, lo, hi),
-        (lo, hi, lo),
-        (lo, hi, hi),
-        (hi, lo, lo),
-        (hi, lo, hi),
-        (hi, hi, lo),
-        (hi, hi, hi),
-    ]
-    expect = np.array([[o[j][j] for j in range(3)] for o in order])
-    out["table2"] = bool(np.allclose(m_paper.vertex_premises, expect))
-    out["table3"] = any(
-        audit.membership_pairing(m_paper, paper.TABLE3, (c,) * 3)["consistent"]
-        for c in (0, 1)
+
+@claim("table1")
+def table1(params=PAPER_PARAMS) -> Evidence:
+    """Compute the premise bounds of Table 1 (``data["bounds"]``, rows min, max)."""
+    bounds = _premise_bounds(params)
+    return Evidence({"table1": bounds[:, ::-1].tolist()}, data={"bounds": bounds})
+
+
+@claim("table2")
+def table2(params=PAPER_PARAMS) -> Evidence:
+    """Check that our 8-rule model orders its vertices as Table 2 does.
+
+    ``data`` holds the article's 8-rule model in both uncertainty forms,
+    ``paper`` and ``rigorous``.
+    """
+    models8 = _paper_models(params)
+    m = models8["paper"]
+    lo, hi = m.bounds[:, 0], m.bounds[:, 1]
+    # z5 most significant, min before max.
+    expect = np.array(
+        [[(hi if (i >> (2 - j)) & 1 else lo)[j] for j in range(3)] for i in range(8)]
     )
-    full = models.full_model(P, region, bounds)
-    xs = region.sample(10_000, seed=7)
-    err = np.abs(full.blend(xs)[0] - dynamics.state_matrices(xs, P)[0]).max()
-    out["exact_ts"] = bool(err < 1e-10)
-    out["eq21_covers"] = bool(np.all(coverage(m_paper, xs[:2000]).covered))
+    return Evidence(
+        {"table2": bool(np.allclose(m.vertex_premises, expect))}, data=models8
+    )
 
-    step("Theorem 1 and the printed gains")
-    solvable = False
-    for form in ("paper", "rigorous"):
-        m = audit.paper_reduced_model(P, region, form, bounds)
-        solvable = solvable or lmi.try_design(m, 0.0).certified
-    out["theorem1"] = solvable
-    out["P_posdef"] = bool(np.all(np.linalg.eigvalsh(paper.P_PRINTED) > 0))
-    worst = lmi.best_margin(
-        m_paper.vertices(),
-        paper.P_PRINTED,
-        paper.F_PRINTED,
-        0.0,
-        uncertainty=m_paper.uncertainty,
+
+#: Readings of the weight definitions for the Table 3 test: which index of
+#: w_k. is the grade of the minimum of each of z5, z10, z11.
+WEIGHT_READINGS = {
+    "eq. (6) for all: w·0 = (max - z)/(max - min)": (0, 0, 0),
+    "section 4 for all: w·0 = (z - min)/(max - min)": (1, 1, 1),
+    "mixed: eq. (6) for z5, section 4 for z10, z11": (0, 1, 1),
+}
+
+
+@claim("table3")
+def table3(params=PAPER_PARAMS) -> Evidence:
+    """Test which vertex each printed membership of Table 3 weights.
+
+    ``data`` maps each of :data:`WEIGHT_READINGS` to the result of
+    :func:`tspaper.paper.audit.membership_pairing`. The claim holds if
+    Table 3 pairs with Table 2 under one of the article's own definitions
+    (the first two readings).
+    """
+    from . import audit
+
+    m = _paper_models(params)["paper"]
+    pairing = {
+        label: audit.membership_pairing(m, paper.TABLE3, reading)
+        for label, reading in WEIGHT_READINGS.items()
+    }
+    own = list(pairing.values())[:2]
+    return Evidence({"table3": any(p["consistent"] for p in own)}, data=pairing)
+
+
+@claim("exact_ts")
+def exact_ts(params=PAPER_PARAMS, samples: int = 10_000) -> Evidence:
+    """Compare the 2048-rule T-S model with A(x), B(x) at random states.
+
+    ``data`` holds the model ``full``, the states ``xs`` and the largest
+    entry error ``error`` of A and B; the claim holds below 1e-10.
+    """
+    from ..arm import dynamics, models
+    from ..arm.premises import PAPER_REGION
+
+    full = models.full_model(params, PAPER_REGION, _premise_bounds(params))
+    xs = PAPER_REGION.sample(samples, seed=7)
+    blended, true = full.blend(xs), dynamics.state_matrices(xs, params)
+    err = float(max(np.abs(b - t).max() for b, t in zip(blended, true)))
+    return Evidence(
+        {"exact_ts": err < 1e-10},
+        {"full_model_error": err},
+        {"full": full, "xs": xs, "error": err},
+    )
+
+
+@claim("eq21_covers")
+def eq21_covers(params=PAPER_PARAMS, samples: int = 20_000) -> Evidence:
+    """Test whether eq. (21)'s uncertainty covers ΔA, per matrix.
+
+    Random states of the region and its corners; ``data`` holds the states
+    ``xs`` and the coverage of both forms, ``paper`` and ``rigorous``
+    (:func:`tspaper.ts.uncertainty.coverage`).
+    """
+    from ..arm.premises import PAPER_REGION
+    from ..ts.uncertainty import coverage
+
+    xs = np.concatenate([PAPER_REGION.sample(samples, seed=8), PAPER_REGION.corners()])
+    cov = {form: coverage(m, xs) for form, m in _paper_models(params).items()}
+    return Evidence(
+        {"eq21_covers": bool(np.all(cov["paper"].covered))},
+        {"eq21_covered_fraction": float(cov["paper"].fraction)},
+        {"xs": xs, **cov},
+    )
+
+
+#: The (relaxation, uncertainty form) pairs of the Theorem 1 sweep.
+THEOREM1_RUNS = (
+    ("wtg", "paper"),
+    ("wtg", "rigorous"),
+    ("tuan", "paper"),
+    ("tuan", "rigorous"),
+    ("kim-lee", "paper"),
+    ("liu-zhang", "paper"),
+)
+
+
+@claim("theorem1")
+def theorem1(params=PAPER_PARAMS) -> Evidence:
+    """Solve Theorem 1 at α = 0 on the article's 8-rule model.
+
+    ``data["sweep"]`` maps each of :data:`THEOREM1_RUNS` to the outcome of
+    :func:`tspaper.ts.lmi.try_design` (with the phase-one diagnosis);
+    ``data["models"]`` holds the model in both uncertainty forms.
+    """
+    from ..ts import lmi
+
+    models8 = _paper_models(params)
+    sweep = {
+        (relax, form): lmi.try_design(
+            models8[form], 0.0, relaxation=relax, diagnose=True
+        )
+        for relax, form in THEOREM1_RUNS
+    }
+    return Evidence(
+        {"theorem1": any(out.certified for out in sweep.values())},
+        data={"sweep": sweep, "models": models8},
+    )
+
+
+@claim("P_posdef", "PF_satisfy")
+def printed_gains(params=PAPER_PARAMS) -> Evidence:
+    """Check the printed P and F_1…F_8 against Theorem 1 on our 8-rule model.
+
+    ``data["eig_P"]`` holds the eigenvalues of P and ``data["audit"]`` the
+    largest block eigenvalue (best multipliers) for each uncertainty form at
+    α = 0 and 0.5, and without uncertainty at α = 0. ``PF_satisfy`` reads
+    the article's own form at α = 0.
+    """
+    from ..ts import lmi
+
+    eig_P = np.linalg.eigvalsh(paper.P_PRINTED)
+    audit = {}
+    models8 = _paper_models(params)
+    for form, m in models8.items():
+        for alpha in (0.0, 0.5):
+            audit[f"{form} uncertainty, α = {alpha}"] = lmi.best_margin(
+                m.vertices(),
+                paper.P_PRINTED,
+                paper.F_PRINTED,
+                alpha,
+                uncertainty=m.uncertainty,
+            ).worst
+    audit["no uncertainty, α = 0"] = lmi.best_margin(
+        models8["rigorous"].vertices(), paper.P_PRINTED, paper.F_PRINTED, 0.0
     ).worst
-    out["PF_satisfy"] = bool(worst < 0)
-    out["stability_disturbed"] = _certificate_survives_friction(P)
+    worst = audit["paper uncertainty, α = 0.0"]
+    return Evidence(
+        {"P_posdef": bool(eig_P.min() > 0), "PF_satisfy": bool(worst < 0)},
+        {"printed_gains_worst_eig": worst},
+        {"eig_P": eig_P, "audit": audit},
+    )
 
-    step("tracking simulations")
-    design = tracking_design(P)
-    runs = audit.paper_comparison(P, design)
-    out["table4"] = [
+
+@claim("stability_disturbed")
+def stability_disturbed(params=PAPER_PARAMS, regulator=None) -> Evidence:
+    """Test whether a bound with the paper's friction is certified for the regulator.
+
+    The regulator's certificate excludes dry friction; its input-to-state
+    bound (:func:`tspaper.arm.designs.friction_ultimate_bound`, in
+    ``data["bound"]``) is certified only if it lies inside the guaranteed
+    ellipsoid. ``regulator`` defaults to ``certified_design(params)``.
+    """
+    from ..arm import designs
+    from ..arm.friction import DEFAULT_FRICTION
+
+    regulator = designs.certified_design(params) if regulator is None else regulator
+    bound = designs.friction_ultimate_bound(regulator, DEFAULT_FRICTION)
+    return Evidence({"stability_disturbed": bool(bound.fits)}, data={"bound": bound})
+
+
+@claim("table4", "text_pid_q1", "fig4_labels")
+def table4(params=PAPER_PARAMS, tracking=None) -> Evidence:
+    """Run section 5's comparison and tabulate its RMSEs as Table 4 does.
+
+    ``data["runs"]`` holds the simulation of each standard controller
+    (:func:`tspaper.paper.audit.paper_comparison`) with the T-S gains of
+    ``tracking`` (default: ``tracking_design(params)``). ``text_pid_q1`` and
+    ``fig4_labels`` compare two printed versions of one number, so their
+    value is ``None``.
+    """
+    from . import audit
+
+    runs = audit.paper_comparison(params, tracking)
+    rows = [
         [runs[c].rmse[q] for q in ("q1", "q2", "dq1", "dq2")] for c in ("ts", "pid")
     ]
-    out["text_pid_q1"] = None  # the paper's two versions are compared
-    out["fig4_labels"] = None
+    return Evidence(
+        {"table4": rows, "text_pid_q1": None, "fig4_labels": None},
+        {"rmse": {k: r.rmse for k, r in runs.items()}},
+        {"runs": runs},
+    )
 
-    step("fair comparison")
-    fair = comparison.fair_comparison(comparison.Setup(P))
-    judged = fair_items(fair, P)
-    for k, v in judged.items():
-        out[k] = v["fair"]
-    details = {
-        "fair_items": judged,
-        "printed_gains_worst_eig": worst,
-        "full_model_error": float(err),
-        "rmse": {k: r.rmse for k, r in runs.items()},
-    }
-    for e in load_registry():
-        if e["kind"] == "figure":
-            out[e["id"]] = f"reproduced twin in {e['chapter']}"
-    return Computed(out, details, runs, fair)
+
+#: The figure entries of ``claims.yaml`` and the chapter of their twins.
+_FIGURES = {e["id"]: e["chapter"] for e in load_registry() if e["kind"] == "figure"}
+
+
+@claim(*_FIGURES)
+def figures(params=PAPER_PARAMS, runs=None) -> Evidence:
+    """Draw the reproduced twins of the article's figures.
+
+    ``data["figures"]`` is :func:`tspaper.arm.plotting.paper_figures` of
+    ``runs`` (default: those of :func:`table4`). A figure's verdict follows
+    the item it depends on.
+    """
+    from ..arm.plotting import paper_figures
+
+    runs = table4(params).data["runs"] if runs is None else runs
+    figs = paper_figures(runs, params, paper.TABLE4)
+    return Evidence(
+        {f: f"reproduced twin in {chapter}" for f, chapter in _FIGURES.items()},
+        data={"figures": figs},
+    )
 
 
 #: The baseline the section-5 claims are judged against (see the comparison chapter).
 FAIR_BASELINE = "pid+FF"
 
 
+@claim("ts_beats_pid", "path_coincides", "velocity_similar")
+def section5(params=PAPER_PARAMS, fair=None) -> Evidence:
+    """Judge section 5's three claims at the operating points of a fair comparison.
+
+    ``fair`` is a :class:`tspaper.arm.comparison.FairComparison` (default:
+    computed on the nominal arm). Each claim holds for the certified T-S
+    law against the PID with the same feedforward, :data:`FAIR_BASELINE`.
+    ``data["judged"]`` holds, per claim, ``fair``, ``plain`` (the same
+    against the article's plain PID, a side note) and ``detail``;
+    ``data["fair"]`` the comparison.
+    """
+    from ..arm import comparison
+
+    fair = (
+        comparison.fair_comparison(comparison.Setup(params)) if fair is None else fair
+    )
+    judged = fair_items(fair, params)
+    return Evidence(
+        {k: v["fair"] for k, v in judged.items()},
+        {"fair_items": judged},
+        {"judged": judged, "fair": fair},
+    )
+
+
 def fair_items(fair, params) -> dict[str, dict]:
-    """The three section-5 claims, judged at the operating points of a fair comparison.
+    """Judge the three section-5 claims against the fair and the plain baseline.
 
     Each item holds ``fair`` (the claim holds for the certified T-S law
-    against the PID with the same feedforward, :data:`FAIR_BASELINE`),
-    ``plain`` (the same against the article's plain PID, a side note) and
-    ``detail``. ``fair`` is a :class:`tspaper.arm.comparison.FairComparison`.
+    against :data:`FAIR_BASELINE`), ``plain`` (the same against the
+    article's plain PID) and ``detail``. ``fair`` is a
+    :class:`tspaper.arm.comparison.FairComparison`.
     """
     ts = fair.runs["ts"].rmse[0]
     dev_ts = fair.tip_deviation("ts", params)
@@ -248,23 +496,86 @@ def fair_items(fair, params) -> dict[str, dict]:
     }
 
 
-def _certificate_survives_friction(params) -> bool:
-    """Is a bound with the paper's friction disturbance certified for the regulator?
+@dataclass(frozen=True)
+class Computed:
+    """What :func:`compute` returns.
 
-    The regulator's certificate excludes dry friction; its input-to-state
-    bound (:func:`tspaper.arm.designs.friction_ultimate_bound`) is certified
-    only if it lies inside the guaranteed ellipsoid.
+    Attributes
+    ----------
+    values : dict
+        Our value of every claim, keyed by claim id (JSON-ready).
+    details : dict
+        Supporting numbers (JSON-ready).
+    evidence : dict
+        Each claim function's :class:`Evidence`, keyed by function name.
+
+    ``computed[claim_id]`` and ``claim_id in computed`` read :attr:`values`.
     """
-    from ..arm import designs
-    from ..arm.friction import DEFAULT_FRICTION
 
-    return designs.friction_ultimate_bound(
-        designs.certified_design(params), DEFAULT_FRICTION
-    ).fits
+    values: dict
+    details: dict
+    evidence: dict
+
+    @property
+    def runs(self) -> dict:
+        """Section 5's simulation runs (:class:`tspaper.arm.simulate.SimResult`)."""
+        return self.evidence["table4"].data["runs"]
+
+    @property
+    def fair(self):
+        """The fair comparison of :mod:`tspaper.arm.comparison`."""
+        return self.evidence["section5"].data["fair"]
+
+    @property
+    def figures(self) -> dict:
+        """The reproduced figures, keyed as :func:`tspaper.arm.plotting.paper_figures`."""
+        return self.evidence["figures"].data["figures"]
+
+    def __getitem__(self, claim_id: str):
+        return self.values[claim_id]
+
+    def __contains__(self, claim_id: str) -> bool:
+        return claim_id in self.values
+
+
+def compute(
+    params=PAPER_PARAMS, progress: Callable[[str], None] | None = None
+) -> Computed:
+    """Run every registered claim function and collect our value of each claim.
+
+    ``progress`` is called with each function's name before it runs.
+    Clarabel's "Solution may be inaccurate" warnings are silenced inside
+    this call only: every design is re-checked in numpy anyway.
+
+    Raises
+    ------
+    ValueError
+        If a function leaves out one of its claims, or returns another's.
+    """
+    step = progress or (lambda _label: None)
+    values, details, evidence, shared = {}, {}, {}, {}
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="Solution may be inaccurate")
+        for func in claim_functions():
+            step(func.__name__)
+            wanted = inspect.signature(func).parameters
+            result = func(params, **{k: v for k, v in shared.items() if k in wanted})
+            if set(result.values) != set(func.claim_ids):
+                raise ValueError(
+                    f"{func.__name__} returned {sorted(result.values)}, "
+                    f"registered for {sorted(func.claim_ids)}"
+                )
+            values.update(result.values)
+            details.update(result.details)
+            shared.update(result.data)
+            evidence[func.__name__] = result
+    return Computed(values, details, evidence)
 
 
 @dataclass(frozen=True)
 class Verdict:
+    """One row of the scorecard: a published item, our value and the verdict."""
+
     id: str
     item: str
     where: str

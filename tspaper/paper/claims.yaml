@@ -1,5 +1,6 @@
 # The paper's published items: where they are, what they say, and how our
-# value is compared. Values computed by tspaper.paper.claims.compute();
+# value is compared. Each id is computed by the one function registered for
+# it with @claim in tspaper.paper.claims (run them all: claims.compute());
 # verdicts by tspaper.paper.claims.scorecard(). Kinds:
 #   value       published numbers vs ours, relative tolerance `tol`
 #   mantissa    published mantissas (exponent unreadable) vs ours, `tol`
@@ -128,7 +129,7 @@
   item: T-S tracks better than PID (angles)
   where: abstract, sections 5 and 6
   chapter: comparison
-  cell: cell-fair-verdict
+  cell: cell-rejudged
   kind: claim
   published: joint-angle RMSE much smaller with T-S
   why: certified T-S against the PID with the same feedforward, at equal effort and with sensor noise; the plain PID is a side note in the comparison chapter, and the first version's gains beat it without noise (simulation chapter)
