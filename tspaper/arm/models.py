@@ -23,7 +23,7 @@ from ..ts.reduction import (
 from ..ts.region import Region
 from ..ts.sector import SectorModel, sector_model
 from . import dynamics
-from .params import lumped_coefficients
+from .params import PAPER_PARAMS, lumped_coefficients
 from .premises import (
     PAPER_REGION,
     PREMISE_NAMES,
@@ -66,7 +66,7 @@ def _bounds(params, region, bounds):
 
 
 def full_model(
-    params, region: Region = PAPER_REGION, bounds: ArrayLike | None = None
+    params=PAPER_PARAMS, region: Region = PAPER_REGION, bounds: ArrayLike | None = None
 ) -> SectorModel:
     """The exact 2^11 = 2048-rule T-S model of the arm over ``region``."""
     premises, matrices, _ = _arm_functions(params)
@@ -76,7 +76,7 @@ def full_model(
 
 
 def reduced_model(
-    params,
+    params=PAPER_PARAMS,
     region: Region = PAPER_REGION,
     kept: Sequence[str] = PAPER_KEPT,
     bounds: ArrayLike | None = None,
@@ -115,7 +115,7 @@ def reduced_model(
 
 
 def coupled_reduced_model(
-    params, region: Region = PAPER_REGION, bounds: ArrayLike | None = None
+    params=PAPER_PARAMS, region: Region = PAPER_REGION, bounds: ArrayLike | None = None
 ) -> ReducedModel:
     """A 4-rule model on (z10, z11), with z5 = a3 z11 + a2 z10 substituted.
 
@@ -133,7 +133,7 @@ def coupled_reduced_model(
 
 
 def trapezoid_model(
-    params, region: Region = PAPER_REGION, bounds: ArrayLike | None = None
+    params=PAPER_PARAMS, region: Region = PAPER_REGION, bounds: ArrayLike | None = None
 ) -> ReducedModel:
     """A 4-rule model whose (z10, z11) polytope hugs the reachable curve.
 
