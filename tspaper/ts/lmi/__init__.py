@@ -30,7 +30,13 @@ from .diagnostics import (
     pairwise_feasibility,
     phase_one,
 )
-from .relaxations import RELAXATIONS, Relaxation, get_relaxation, register
+from .relaxations import (
+    PRODUCT_RELAXATIONS,
+    RELAXATIONS,
+    Relaxation,
+    get_relaxation,
+    register,
+)
 from .synthesis import (
     EPS,
     EPS_SCALED,
@@ -81,6 +87,7 @@ __all__ = [
     "pairwise_feasibility",
     "input_singularity",
     "RELAXATIONS",
+    "PRODUCT_RELAXATIONS",
     "Relaxation",
     "get_relaxation",
     "register",

@@ -14,11 +14,21 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-__all__ = ["Affine", "AffineVar", "DecayRef", "AffineOps"]
+__all__ = ["Affine", "AffineVar", "ParamRef", "DecayRef", "AffineOps"]
 
 
-class DecayRef:
+class ParamRef:
+    """Stands for a named cvxpy parameter inside :class:`Affine` expressions."""
+
+    def __init__(self, name: str):
+        self.name = name
+
+
+class DecayRef(ParamRef):
     """Stands for the decay parameter inside :class:`Affine` expressions."""
+
+    def __init__(self):
+        super().__init__("decay")
 
 
 def _empty():
@@ -28,8 +38,8 @@ def _empty():
 class Affine:
     """A matrix expression const + Σ_key coefficient_key · z, of shape (p, q).
 
-    ``lin`` maps a key (None, or "decay" for terms multiplied by the decay
-    parameter) to coefficient triplets (rows, cols, vals): entry ``rows`` of
+    ``lin`` maps a key (None, or a parameter's name, "decay" for the decay
+    parameter, for terms multiplied by that parameter) to coefficient triplets (rows, cols, vals): entry ``rows`` of
     the row-major vec(expression) gains vals · z[cols]. Duplicates add up.
     ``const`` maps the same keys to (p, q) arrays.
     """
@@ -88,13 +98,17 @@ class Affine:
         return Affine.lift(other) + (-self)
 
     def __mul__(self, other):
-        if isinstance(other, DecayRef):
-            if "decay" in self.lin or "decay" in self.const:
-                raise ValueError("the decay parameter enters only once")
+        if isinstance(other, ParamRef):
+            if any(k is not None for k in (*self.lin, *self.const)):
+                raise ValueError(
+                    f"parameter {other.name!r} multiplies a term that already "
+                    "holds a parameter: a product of parameters is not affine"
+                )
+            key = other.name
             return Affine(
                 self.shape,
-                {"decay" if k is None else k: t for k, t in self.lin.items()},
-                {"decay" if k is None else k: v for k, v in self.const.items()},
+                {key: t for t in self.lin.values()} if self.lin else {},
+                {key: v for v in self.const.values()} if self.const else {},
             )
         if np.ndim(other) == 0:
             c = float(other)
@@ -222,6 +236,7 @@ class AffineOps:
         self.slack: dict[str, AffineVar] = {}
         self.decay_ref = DecayRef()
         self.decay = None  # the cvxpy parameter, set by the problem
+        self.params: dict = {}  # other cvxpy parameters, by name
         self._z = None
 
     # ---- variables
@@ -229,6 +244,16 @@ class AffineOps:
         if self._z is not None:
             raise RuntimeError("variables must be created before the first conversion")
         return AffineVar(self, name, shape, symmetric, nonneg)
+
+    def parameter(self, name: str) -> ParamRef:
+        """Return the non-negative cvxpy parameter ``name`` (made once) as a ParamRef."""
+        import cvxpy as cp
+
+        if name == "decay":
+            raise ValueError("'decay' is the decay rate's parameter")
+        if name not in self.params:
+            self.params[name] = cp.Parameter(nonneg=True, name=name)
+        return ParamRef(name)
 
     def sym(self, name: str, k: int) -> AffineVar:
         v = self.variable(name, (k, k), symmetric=True)
@@ -304,8 +329,8 @@ class AffineOps:
                 part = C @ z
             if key in a.const:
                 part = part + a.const[key].ravel()
-            if key == "decay":
-                part = self.decay * part
+            if key is not None:
+                part = (self.decay if key == "decay" else self.params[key]) * part
             terms.append(part)
         if not terms:
             return np.zeros((p, q))

@@ -49,6 +49,10 @@ class Constraint:
     def blocks(self, ctx: Any) -> dict[str, Any]:  # pragma: no cover - interface
         raise NotImplementedError
 
+    def bind(self, values: dict) -> Constraint:
+        """Return the constraint with the values of its parameters substituted."""
+        return self
+
 
 @dataclass(frozen=True)
 class DiskPoles(Constraint):
@@ -143,14 +147,35 @@ class InputBound(Constraint):
         With ``mu=None``: bound each input by |u_k| <= μ w_k, so that μ is a
         dimensionless scale of the limits w (better conditioned than a
         bound in N m).
+    scale : str, optional
+        Name of a non-negative cvxpy parameter θ: the bound becomes
+        μ √θ (μ² θ in the LMIs), so that a family of bounds is compiled
+        once; give θ with ``values={scale: θ}`` at the solve. The design
+        records the bound with θ substituted (:meth:`bind`).
     """
 
     mu: Any = None
     x0: Any = None
     weights: Any = None
+    scale: str | None = None
+
+    def bind(self, values: dict) -> InputBound:
+        """Return the bound with θ = ``values[scale]`` folded into μ."""
+        if self.scale is None:
+            return self
+        from dataclasses import replace
+
+        theta = float(values[self.scale])
+        mu = np.sqrt(theta) * np.asarray(self.mu, float)
+        return replace(self, mu=mu if mu.ndim else float(mu), scale=None)
+
+    def _bound(self, ctx, value):
+        return value if self.scale is None else ctx.scaled(value, self.scale)
 
     def blocks(self, ctx):
         X, ops = ctx.vars.X, ctx.ops
+        if self.scale is not None and self.mu is None:
+            raise ValueError("InputBound: a scale parameter needs a given mu")
         out = {} if self.x0 is None else _containment(ctx, self.x0)
         per_input = self.mu is not None and np.ndim(self.mu) == 1
         if self.mu is None and self.weights is not None:
@@ -178,11 +203,11 @@ class InputBound(Constraint):
                 for k in range(ctx.m):
                     row = Mi[k : k + 1, :]
                     out[f"input {k + 1} rule {i + 1}"] = -ops.bmat(
-                        [[X, row.T], [row, mu2[k] * np.ones((1, 1))]]
+                        [[X, row.T], [row, self._bound(ctx, mu2[k] * np.ones((1, 1)))]]
                     )
             else:
                 out[f"input rule {i + 1}"] = -ops.bmat(
-                    [[X, Mi.T], [Mi, mu2 * np.eye(ctx.m)]]
+                    [[X, Mi.T], [Mi, self._bound(ctx, mu2 * np.eye(ctx.m))]]
                 )
         return out
 

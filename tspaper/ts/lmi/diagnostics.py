@@ -125,7 +125,7 @@ def phase_one(prob: PDCProblem, alpha: float) -> PhaseOne:
         vars_,
         prob.uncertainty,
         prob.relaxation,
-        prob.constraints,
+        prob.bound_constraints(),
         prob.time,
         n,
         m,

@@ -11,7 +11,11 @@ from the nominal ones only by terms that do not depend on i, j), discrete
 time and pole regions.
 
 Adding a relaxation means adding one function decorated with
-:func:`register`; nothing else changes. Each function takes
+:func:`register`; nothing else changes. A relaxation that holds only when
+the memberships are products of per-premise grades, as those of a
+sector-nonlinearity model (:class:`tspaper.ts.sector.SectorModel`), is
+registered with ``products=True`` in :data:`PRODUCT_RELAXATIONS`, apart from
+the general ones. Each function takes
 
 - ``Y(i, j)``: the block Υ_ij (0-based), a cvxpy expression or an array;
 - ``r``: the number of rules; ``k``: the block size;
@@ -30,7 +34,14 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["Relaxation", "RELAXATIONS", "register", "get_relaxation", "relax_family"]
+__all__ = [
+    "Relaxation",
+    "RELAXATIONS",
+    "PRODUCT_RELAXATIONS",
+    "register",
+    "get_relaxation",
+    "relax_family",
+]
 
 Block = Any
 Builder = Callable[[Callable[[int, int], Block], int, int, Any, str], dict[str, Block]]
@@ -47,24 +58,33 @@ class Relaxation:
     build : callable
         The function (see the module docstring).
     citation : str
+    products : bool
+        True if it holds only for product memberships (rule i's membership
+        Π_k w_k(bit k of i), the order of :class:`tspaper.ts.sector.SectorModel`).
     """
 
     name: str
     build: Builder
     citation: str
+    products: bool = False
 
 
 #: Registered relaxations, by name, in increasing order of generality.
 RELAXATIONS: dict[str, Relaxation] = {}
+#: Relaxations that hold only for product memberships (sector-nonlinearity models).
+PRODUCT_RELAXATIONS: dict[str, Relaxation] = {}
 
 
-def register(name: str, citation: str) -> Callable[[Builder], Builder]:
+def register(
+    name: str, citation: str, products: bool = False
+) -> Callable[[Builder], Builder]:
     """Decorator: register ``build`` as the relaxation ``name``."""
 
     def wrap(build: Builder) -> Builder:
-        if name in RELAXATIONS:
+        if name in RELAXATIONS or name in PRODUCT_RELAXATIONS:
             raise ValueError(f"relaxation {name!r} is already registered")
-        RELAXATIONS[name] = Relaxation(name, build, citation)
+        table = PRODUCT_RELAXATIONS if products else RELAXATIONS
+        table[name] = Relaxation(name, build, citation, products)
         return build
 
     return wrap
@@ -72,12 +92,13 @@ def register(name: str, citation: str) -> Callable[[Builder], Builder]:
 
 def get_relaxation(name: str) -> Relaxation:
     """The registered relaxation ``name``; a clear error for unknown names."""
-    try:
-        return RELAXATIONS[name]
-    except KeyError:
+    found = RELAXATIONS.get(name) or PRODUCT_RELAXATIONS.get(name)
+    if found is None:
         raise ValueError(
-            f"unknown relaxation {name!r}; registered: {', '.join(RELAXATIONS)}"
-        ) from None
+            f"unknown relaxation {name!r}; registered: {', '.join(RELAXATIONS)}; "
+            f"for product memberships: {', '.join(PRODUCT_RELAXATIONS)}"
+        )
+    return found
 
 
 def relax_family(
@@ -201,4 +222,60 @@ def fang(Y, r, k, ops, prefix=""):
         out[f"slack {l + 1}"] = ops.bmat(
             [[Xs[i, j, l] for j in range(r)] for i in range(r)]
         )
+    return out
+
+
+@register(
+    "tensor",
+    "proved here; the grouping of a multi-simplex (product of simplices)",
+    products=True,
+)
+def tensor(Y, r, k, ops, prefix=""):
+    """Product memberships: one block per premise-wise pair type, 3^p instead of r(r+1)/2.
+
+    Requires h_i = Π_k w_k(b_k(i)), r = 2^p rules, b_k(i) the bit p − 1 − k
+    of i (0: the premise at its minimum, 1: at its maximum), w_k(0) + w_k(1)
+    = 1, w_k >= 0, as for every :class:`tspaper.ts.sector.SectorModel`.
+
+    Proof. Give each ordered pair (i, j) its type t ∈ {0, 1, 2}^p,
+    t_k = b_k(i) + b_k(j). The weight h_i h_j = Π_k w_k(b_k(i)) w_k(b_k(j))
+    depends on (i, j) only through t, call it ω_t >= 0. Hence
+    Σ_ij h_i h_j Υ_ij = Σ_t ω_t S_t, S_t = Σ_{type(i,j) = t} Υ_ij, and
+    Σ_t ω_t = Π_k (w_k(0) + w_k(1))² = 1, so some ω_t > 0. If every S_t ≺ 0,
+    the double sum is ≺ 0.
+
+    A type with c mixed premises (t_k = 1) holds 2^c ordered pairs, i.e.
+    2^(c−1) unordered pairs {i, j}, i ≠ j; its block is S_t / 2^(c−1), the
+    mean of their WTG blocks Υ_ij + Υ_ji (c = 0 gives the single Υ_ii). So
+    every block is an average of the blocks of "wtg": whenever those are
+    ⪯ −εI, these are too. It is never more conservative than "wtg", and it
+    has 3^p blocks instead of r(r + 1)/2 (81 instead of 136 for p = 4).
+    The blocks without a mixed premise are named "ii i" as in "wtg", the
+    others "pair type t" with t written as digits.
+    """
+    p = r.bit_length() - 1
+    if r != 1 << p:
+        raise ValueError(
+            f"relaxation 'tensor' needs 2^p rules (product memberships), got {r}"
+        )
+    out = {}
+    for t in itertools.product((0, 1, 2), repeat=p):
+        mixed = [q for q in range(p) if t[q] == 1]
+        base = sum(1 << (p - 1 - q) for q in range(p) if t[q] == 2)
+        terms = []
+        for choice in itertools.product((0, 1), repeat=len(mixed)):
+            i = j = base
+            for q, c in zip(mixed, choice):
+                if c:
+                    i |= 1 << (p - 1 - q)
+                else:
+                    j |= 1 << (p - 1 - q)
+            terms.append(Y(i, j))
+        block = terms[0]
+        for term in terms[1:]:
+            block = block + term
+        if len(terms) > 1:
+            block = block * (2.0 / len(terms))
+        label = "".join(str(v) for v in t)
+        out[f"ii {base + 1}" if not mixed else f"pair type {label}"] = block
     return out

@@ -361,6 +361,23 @@ class _Context:
     def relax(self, family, prefix: str) -> dict:
         return relax_family(family, len(self.A), self.relaxation, self.ops, prefix)
 
+    def scaled(self, block, name: str):
+        """``block`` (a constant) times the non-negative parameter ``name``."""
+        if isinstance(self.ops, AffineOps):
+            from .affine import Affine
+
+            return Affine.lift(block) * self.ops.parameter(name)
+        if isinstance(self.ops, NumpyOps):
+            raise ValueError(
+                f"parameter {name!r} has no value here: bind the constraint first"
+            )
+        import cvxpy as cp
+
+        params = self.scalars.setdefault("__parameters__", {})
+        if name not in params:
+            params[name] = cp.Parameter(nonneg=True, name=name)
+        return block * params[name]
+
     def variable(self, name: str):
         if name not in self.scalars:
             if isinstance(self.ops, NumpyOps):
@@ -382,6 +399,17 @@ def constraint_blocks(ctx: _Context, uncertainty, constraints) -> tuple[dict, di
     for c in constraints:
         (strict if c.strict else bounds).update(c.blocks(ctx))
     return strict, bounds
+
+
+def _product_memberships(model, r: int) -> bool:
+    """Tell whether ``model`` blends its r rules with SectorModel's product memberships."""
+    return (
+        model is not None
+        and r == 2 ** len(model.bounds)
+        and type(model).memberships is SectorModel.memberships
+        and type(model).memberships_from_premises
+        is SectorModel.memberships_from_premises
+    )
 
 
 def _homogeneous(constraints, objective) -> bool:
@@ -419,6 +447,13 @@ class PDCProblem:
     shape : sequence of float, optional
         Semi-axes l of the ellipsoid diag(l²) that objective "ellipsoid"
         scales up; by default the InsideBox limits.
+    solver_options : dict, optional
+        Options passed to the solver at every solve (those given to
+        :meth:`solve` override them).
+
+    A relaxation of :data:`tspaper.ts.lmi.relaxations.PRODUCT_RELAXATIONS`
+    needs a :class:`SectorModel`, whose memberships are products of
+    per-premise grades in the rule order it assumes.
     """
 
     def __init__(
@@ -434,10 +469,12 @@ class PDCProblem:
         solver: str = "CLARABEL",
         margin: float | None = None,
         shape: Sequence[float] | None = None,
+        solver_options: dict | None = None,
     ):
         import cvxpy as cp
 
         self.model = system if isinstance(system, SectorModel) else None
+        self.solver_options = dict(solver_options or {})
         vertices = system.vertices() if self.model is not None else list(system)
         if uncertainty is None and self.model is not None:
             uncertainty = self.model.uncertainty
@@ -446,6 +483,13 @@ class PDCProblem:
         n, m = _check_inputs(
             vertices, uncertainty, solver, relaxation, time, multiplier, objective
         )
+        if get_relaxation(relaxation).products and not _product_memberships(
+            self.model, len(vertices)
+        ):
+            raise ValueError(
+                f"relaxation {relaxation!r} holds only for product memberships: "
+                "give a SectorModel (one rule per vertex of its premise box)"
+            )
         self.vertices = [
             (
                 A if _is_expression(A) else np.asarray(A, float),
@@ -496,6 +540,7 @@ class PDCProblem:
             m,
         )
         strict, bounds = constraint_blocks(ctx, uncertainty, self.constraints)
+        ctx.scalars.pop("__parameters__", None)
         self._scalars = ctx.scalars
         self.strict_names = frozenset(strict) | {"X"}
         expr = self.ops.expr if numeric else (lambda e: e)
@@ -575,6 +620,11 @@ class PDCProblem:
         """User parameters of the vertex systems, by name."""
         return {p.name(): p for p in self.problem.parameters() if p is not self.decay}
 
+    def bound_constraints(self) -> tuple:
+        """Return the constraints with the current parameter values substituted."""
+        values = {k: p.value for k, p in self.parameters.items()}
+        return tuple(c.bind(values) for c in self.constraints)
+
     def _decay_value(self, alpha: float) -> float:
         return 2.0 * alpha if self.time == "continuous" else float(np.exp(-2.0 * alpha))
 
@@ -593,9 +643,10 @@ class PDCProblem:
         if alpha < 0 or not np.isfinite(alpha):
             raise ValueError(f"alpha must be finite and non-negative, got {alpha}")
         self.decay.value = self._decay_value(alpha)
+        options = {**self.solver_options, **solver_options}
         t0 = _time.perf_counter()
         try:
-            self.problem.solve(solver=self.solver, **solver_options)
+            self.problem.solve(solver=self.solver, **options)
             status = self.problem.status
         except cp.error.SolverError as err:
             status = f"solver_error: {err}"
@@ -636,7 +687,7 @@ class PDCProblem:
             self.relaxation,
             self.multiplier,
             self.time,
-            self.constraints,
+            self.bound_constraints(),
             slack,
             status,
             elapsed,
@@ -791,6 +842,7 @@ def _problem(system, kwargs) -> tuple[PDCProblem, dict]:
         "solver",
         "margin",
         "shape",
+        "solver_options",
     )
     opts = {k: kwargs.pop(k) for k in keys if k in kwargs}
     gain_bound = kwargs.pop("gain_bound", None)

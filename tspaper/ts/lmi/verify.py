@@ -121,13 +121,28 @@ def _lyapunov_value(Acl: NDArray, P: NDArray, alpha: float, time: str) -> NDArra
 def simplex_check(design: PDCDesign, samples: int = 2000, seed: int = 0) -> WorstCase:
     """The Lyapunov inequality of Σ_i Σ_j h_i h_j (A_i − B_i F_j) + ΔA at sampled h.
 
-    Memberships are vertices, edge midpoints and Dirichlet samples of the
-    simplex; with uncertainty, ΔA = H diag(δ) W at a random vertex of
-    {|δ_k| <= 1} for each sample (and δ = 0 at the vertices).
+    Memberships are the vertices and Dirichlet samples of the simplex;
+    with uncertainty, ΔA = H diag(δ) W at a random vertex of
+    {|δ_k| <= 1} for each sample (and δ = 0 at the vertices). For a
+    relaxation that holds only for product memberships
+    (:data:`tspaper.ts.lmi.relaxations.PRODUCT_RELAXATIONS`), the samples
+    are products of uniform per-premise grades, the only memberships its
+    certificate claims.
     """
+    from .relaxations import get_relaxation
+
     rng = np.random.default_rng(seed)
     r = design.rules
-    h = np.concatenate([np.eye(r), rng.dirichlet(np.ones(r), samples)])
+    if get_relaxation(design.relaxation).products:
+        p = r.bit_length() - 1
+        w = rng.uniform(size=(samples, p))
+        h = np.ones((samples, 1))
+        for k in range(p):
+            grades = np.stack([1 - w[:, k], w[:, k]], -1)
+            h = (h[:, :, None] * grades[:, None, :]).reshape(samples, -1)
+        h = np.concatenate([np.eye(r), h])
+    else:
+        h = np.concatenate([np.eye(r), rng.dirichlet(np.ones(r), samples)])
     A_h = np.tensordot(h, design.A, axes=(1, 0))
     B_h = np.tensordot(h, design.B, axes=(1, 0))
     F_h = np.tensordot(h, design.F, axes=(1, 0))
