@@ -26,6 +26,7 @@ def test_regulator_meets_the_targets_of_its_specification(regulator):
     assert pdc.report.certified and lmi.simplex_check(pdc).passed
     r = pdc.rules
     vertex_poles = lmi.closed_loop_eigenvalues(pdc)[np.arange(r), np.arange(r)]
+    assert pdc.relaxation == designs.REGULATOR_RELAXATION == "tensor"
     assert np.abs(vertex_poles).max() <= 200  # |λ| h <= 0.2 at 1 kHz
     c, rad = designs.POLE_DISK
     assert np.all(np.abs(vertex_poles - c) < rad)
@@ -81,10 +82,54 @@ def test_sampled_regulation_stays_in_the_ellipsoid_and_decays(regulator):
         regulator, designs.boundary_states(regulator, 3), 2.0
     )
     for r in runs:
-        ratio = regulator.in_ellipsoid(r.x) / np.exp(-2 * regulator.alpha * r.t)
-        # RK4 at 1 kHz and zero-order hold: allow rounding above the bound only.
-        assert ratio.max() <= 1 + 1e-6
+        # RK4 at 1 kHz and zero-order hold: allow rounding above the bound only,
+        # at the delivered rate and at the (larger) rate of the LMIs.
+        for a in (regulator.alpha, regulator.pdc.alpha):
+            ratio = regulator.in_ellipsoid(r.x) / np.exp(-2 * a * r.t)
+            assert ratio.max() <= 1 + 1e-6
         assert np.all(np.abs(r.u) <= regulator.torque_limit + 1e-12)
+
+
+def test_regulator_carries_a_1khz_sampled_certificate_at_its_rate(regulator):
+    pdc = regulator.pdc
+    assert regulator.sample_period == designs.SAMPLE_PERIOD == 1e-3
+    # The delivered rate is the largest grid rate whose sampled certificate
+    # holds: every rate tried above it failed, and the grid is tried from the top.
+    tried = [a for a, _ in regulator.sampled_trials]
+    assert (
+        tried
+        == sorted(
+            (a for a in designs.SAMPLED_ALPHA_GRID if a <= pdc.alpha), reverse=True
+        )[: len(tried)]
+    )
+    assert regulator.alpha == tried[-1] == regulator.sampled_alpha <= pdc.alpha
+    assert all(w >= 0 for _, w in regulator.sampled_trials[:-1])
+    assert regulator.sampled.worst < 0
+    # Recomputed from the design alone, on the zero-order-hold vertices.
+    again = lmi.sampled_certificate(pdc, regulator.sample_period, alpha=regulator.alpha)
+    assert again.worst < 0
+    # The continuous-time certificate holds at the delivered rate as well.
+    from dataclasses import replace
+
+    assert lmi.verify(
+        replace(pdc, alpha=regulator.alpha), margin=lmi.MARGIN * lmi.EPS_SCALED
+    ).certified
+
+
+def test_tradeoff_torque_parameter_gives_the_rebuilt_problem():
+    # The compiled problem with the torque scale as a DPP parameter and the
+    # problem rebuilt with the scaled limits certify the same ellipsoid.
+    prob = designs._tradeoff_problem(P)
+    d = prob.solve(designs.REGULATOR_ALPHA, values={"torque_scale2": 0.25})
+    ref, _, _ = designs.regulator_problem(P, torque_scale=0.5)
+    e = ref.solve(designs.REGULATOR_ALPHA)
+    assert d.report.certified and e.report.certified
+    assert np.allclose(
+        designs.ellipsoid_extents(d.X), designs.ellipsoid_extents(e.X), rtol=1e-4
+    )
+    bound = next(c for c in d.constraints if isinstance(c, lmi.InputBound))
+    assert bound.scale is None
+    assert np.allclose(bound.mu, 0.5 * designs.torque_limits(P))
 
 
 def test_error_premises_reproduce_the_shifted_dynamics():

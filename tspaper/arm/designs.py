@@ -46,6 +46,11 @@ __all__ = [
     "SAMPLE_PERIOD",
     "TORQUE_MARGIN",
     "REGULATOR_SHAPE",
+    "REGULATOR_RELAXATION",
+    "REGULATOR_SOLVER_OPTIONS",
+    "SAMPLED_ALPHA_GRID",
+    "sampled_rate",
+    "design_times",
     "ellipsoid_extents",
     "boundary_states",
     "regulation_runs",
@@ -75,6 +80,18 @@ TORQUE_MARGIN = 1.5
 #: Semi-axes of the ellipsoid shape the design enlarges (rad, rad, rad/s, rad/s): the
 #: angles weigh more than the rates, since the domain of attraction in q is compared.
 REGULATOR_SHAPE = (1.5, 1.5, 1.0, 1.0)
+#: Relaxation of the regulator's double sums: one block per premise-wise pair type
+#: (:func:`tspaper.ts.lmi.relaxations.tensor`), 81 blocks per family instead of
+#: the 136 of "wtg", each an average of "wtg" blocks, so never more conservative.
+REGULATOR_RELAXATION = "tensor"
+#: Solver options of the regulator problems. Clarabel's chordal decomposition
+#: splits each 8 × 8 block into two cliques; on these problems that costs more
+#: time than it saves (measured in benchmarks/bench_regulator.py).
+REGULATOR_SOLVER_OPTIONS = {"chordal_decomposition_enable": False}
+#: Decay rates (1/s) at which the 1 kHz sampled loop is tried, from the synthesis
+#: rate REGULATOR_ALPHA down in steps of 0.01; the delivered rate is the first
+#: (largest) one certified.
+SAMPLED_ALPHA_GRID = tuple(round(REGULATOR_ALPHA - 0.01 * k, 2) for k in range(20))
 
 #: The legacy design's region, gain bound and decay rate.
 CERTIFIED_REGION = Region.symmetric([np.pi, np.pi, 3.0, 3.0], name="certified")
@@ -114,6 +131,15 @@ class RegulatorDesign:
     ellipsoid_level : float
         c of the guaranteed set {e : eᵀ X⁻¹ e <= c}: inside the region, and
         where the torque bound holds.
+    sampled : PhaseOne or None
+        The certificate of the loop sampled at ``sample_period``
+        (:func:`tspaper.ts.lmi.sampled_certificate`) at :attr:`alpha`, if
+        the design carries one.
+    sampled_alpha : float or None
+        The decay rate that certificate is for.
+    sampled_trials : tuple of (float, float)
+        Every rate tried for the sampled loop and the worst block found there
+        (negative: certified), largest rate first.
     """
 
     pdc: PDCDesign
@@ -122,10 +148,23 @@ class RegulatorDesign:
     torque_limit: NDArray
     sample_period: float
     ellipsoid_level: float
+    sampled: object = None
+    sampled_alpha: float | None = None
+    sampled_trials: tuple = ()
 
     F = property(lambda self: self.pdc.F, doc="Gains F_i, shape (r, 2, 4).")
     X = property(lambda self: self.pdc.X, doc="LMI variable; V = eᵀ X⁻¹ e.")
-    alpha = property(lambda self: self.pdc.alpha, doc="Certified decay rate (1/s).")
+
+    @property
+    def alpha(self) -> float:
+        """Certified decay rate (1/s).
+
+        With a sampled-loop certificate, its rate: the continuous-time
+        certificate holds at ``pdc.alpha`` >= this rate, hence at this rate
+        too, and so does the loop sampled at :attr:`sample_period`.
+        """
+        return self.pdc.alpha if self.sampled_alpha is None else self.sampled_alpha
+
     model = property(
         lambda self: self.pdc.model, doc="The T-S model (error coordinates)."
     )
@@ -155,6 +194,7 @@ def regulator_problem(
     region: Region = REGULATOR_REGION,
     torque_scale: float = 1.0,
     disk=POLE_DISK,
+    relaxation: str = REGULATOR_RELAXATION,
 ) -> tuple[PDCProblem, NDArray, NDArray]:
     """The regulator's LMIs, compiled once with the decay rate as a parameter.
 
@@ -183,8 +223,21 @@ def regulator_problem(
         raise ValueError("the torque limits cannot hold the arm at this set point")
     cons = [DiskPoles(*disk), InputBound(mu=mu), InsideBox(region)]
     prob = PDCProblem(
-        model, constraints=cons, objective="ellipsoid", shape=REGULATOR_SHAPE
+        model,
+        relaxation=relaxation,
+        constraints=cons,
+        objective="ellipsoid",
+        shape=REGULATOR_SHAPE,
+        solver_options=REGULATOR_SOLVER_OPTIONS,
     )
+    return prob, offset, limit
+
+
+@lru_cache(maxsize=8)
+def _set_point_problem(params, q_star: tuple) -> tuple:
+    """:func:`regulator_problem` on REGULATOR_REGION, compiled once per (params, q*)."""
+    prob, offset, limit = regulator_problem(params, q_star)
+    prob.compile()
     return prob, offset, limit
 
 
@@ -194,13 +247,84 @@ def set_point_design(
     alpha: float = REGULATOR_ALPHA,
     region: Region = REGULATOR_REGION,
 ) -> RegulatorDesign:
-    """The certified regulator for the rest point q* (see :func:`regulator_problem`)."""
-    prob, offset, limit = regulator_problem(params, set_point, region)
-    pdc = prob.solve(alpha)
+    """The certified regulator for the rest point q* (see :func:`regulator_problem`).
+
+    On :data:`REGULATOR_REGION` the compiled problem is kept, so that a
+    second design for the same arm and set point is one solve.
+    """
     xs = np.r_[np.asarray(set_point, float)[:2], 0, 0]
+    if region is REGULATOR_REGION:
+        prob, offset, limit = _set_point_problem(params, tuple(xs[:2].tolist()))
+    else:
+        prob, offset, limit = regulator_problem(params, set_point, region)
+    pdc = prob.solve(alpha)
     return RegulatorDesign(pdc, xs, offset, limit, SAMPLE_PERIOD, 1.0)
 
 
+def sampled_rate(
+    design: RegulatorDesign, grid: tuple = SAMPLED_ALPHA_GRID
+) -> RegulatorDesign:
+    """Certify the sampled loop at the largest rate of ``grid`` where it holds.
+
+    Tries :func:`tspaper.ts.lmi.sampled_certificate` (the discrete-time PDC
+    conditions on the zero-order-hold vertices at ``design.sample_period``,
+    X and the gains fixed) at each rate of ``grid`` no larger than the
+    continuous-time rate, from the largest down, and stops at the first
+    certified one. The certificate is monotone in α (the decay e^{−2αh}
+    multiplies X ≻ 0 in the blocks), so that rate is the largest of the grid.
+
+    Raises
+    ------
+    ValueError
+        If no rate of the grid is certified.
+    """
+    from dataclasses import replace
+
+    from ..ts.lmi import sampled_certificate
+
+    trials = []
+    for a in sorted((a for a in grid if a <= design.pdc.alpha), reverse=True):
+        cert = sampled_certificate(design.pdc, design.sample_period, alpha=a)
+        trials.append((float(a), float(cert.worst)))
+        if cert.worst < 0:
+            return replace(
+                design,
+                sampled=cert,
+                sampled_alpha=float(a),
+                sampled_trials=tuple(trials),
+            )
+    raise ValueError(
+        f"the loop sampled at {design.sample_period:g} s is not certified at any "
+        f"rate of the grid {grid}"
+    )
+
+
+def design_times(params=PAPER_PARAMS, repeat: int = 1) -> dict:
+    """Seconds to build and compile the regulator's LMIs, and to solve them once.
+
+    A fresh :func:`regulator_problem` at the origin is built and compiled
+    (``"compile"``: blocks, cvxpy canonicalisation), then solved at
+    :data:`REGULATOR_ALPHA` ``repeat`` times (``"solve"``: the smallest wall
+    time of one solve on the compiled problem, clarabel and the numpy
+    re-check of every block included; ``"solver"``: the solver's part of it).
+    """
+    import time
+
+    t0 = time.perf_counter()
+    prob, _, _ = regulator_problem(params)
+    prob.compile()
+    compile_time = time.perf_counter() - t0
+    best, solver = float("inf"), float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        pdc = prob.solve(REGULATOR_ALPHA)
+        elapsed = time.perf_counter() - t0
+        if elapsed < best:
+            best, solver = elapsed, pdc.solve_time
+    return {"compile": compile_time, "solve": best, "solver": solver}
+
+
+@lru_cache(maxsize=4)
 def certified_design(params=PAPER_PARAMS) -> RegulatorDesign:
     """The regulator to the origin (arm hanging down) that the arm can run.
 
@@ -209,9 +333,13 @@ def certified_design(params=PAPER_PARAMS) -> RegulatorDesign:
     :data:`REGULATOR_REGION`. Constraints: decay rate
     :data:`REGULATOR_ALPHA`, poles in :data:`POLE_DISK`, |u_k| <= the
     torque limits of :func:`torque_limits` on the guaranteed ellipsoid, the
-    ellipsoid inside the region and as large as these allow.
+    ellipsoid inside the region and as large as these allow. Its
+    :attr:`~RegulatorDesign.alpha` is the largest rate of
+    :data:`SAMPLED_ALPHA_GRID` at which the loop sampled at
+    :data:`SAMPLE_PERIOD` is certified (:func:`sampled_rate`). The result is
+    cached per ``params``.
     """
-    return set_point_design(params, (0.0, 0.0))
+    return sampled_rate(set_point_design(params, (0.0, 0.0)))
 
 
 def path_design(
@@ -380,7 +508,13 @@ def _least_scale_problem(
         ContainsPoints(_initial_set()),
         InsideBox(region),
     ]
-    return PDCProblem(model, constraints=cons, objective="input_bound")
+    return PDCProblem(
+        model,
+        relaxation=REGULATOR_RELAXATION,
+        constraints=cons,
+        objective="input_bound",
+        solver_options=REGULATOR_SOLVER_OPTIONS,
+    )
 
 
 def compare_model_forms(params=PAPER_PARAMS, alpha: float = REGULATOR_ALPHA):
@@ -417,7 +551,12 @@ def compare_model_forms(params=PAPER_PARAMS, alpha: float = REGULATOR_ALPHA):
         cons = [DiskPoles(*POLE_DISK), InputBound(mu=limit), Box(region)]
         t0 = time.perf_counter()
         prob = PDCProblem(
-            model, constraints=cons, objective="ellipsoid", shape=REGULATOR_SHAPE
+            model,
+            relaxation=REGULATOR_RELAXATION,
+            constraints=cons,
+            objective="ellipsoid",
+            shape=REGULATOR_SHAPE,
+            solver_options=REGULATOR_SOLVER_OPTIONS,
         )
         out = prob.try_solve(alpha)
         elapsed = time.perf_counter() - t0
@@ -511,14 +650,38 @@ def descriptor_design(
     )
 
 
+def _tradeoff_problem(params=PAPER_PARAMS) -> PDCProblem:
+    """:func:`regulator_problem` at the origin with the torque scale s as a parameter.
+
+    |v_k| <= s·limit_k enters the LMIs as limit_k² θ with the DPP parameter
+    θ = s² ("torque_scale2"); at the origin G(q*) = 0, so this is the bound
+    of ``regulator_problem(params, torque_scale=s)``.
+    """
+    model = gravity_model(params, REGULATOR_REGION)
+    cons = [
+        DiskPoles(*POLE_DISK),
+        InputBound(mu=torque_limits(params), scale="torque_scale2"),
+        InsideBox(REGULATOR_REGION),
+    ]
+    return PDCProblem(
+        model,
+        relaxation=REGULATOR_RELAXATION,
+        constraints=cons,
+        objective="ellipsoid",
+        shape=REGULATOR_SHAPE,
+        solver_options=REGULATOR_SOLVER_OPTIONS,
+    )
+
+
 def tradeoff_curves(
     params=PAPER_PARAMS, scales=(0.5, 1.0, 1.5, 2.0), alphas=(0.0, 0.2, 0.5, 1.0)
 ) -> dict:
     """Guaranteed angles against the torque limits, and the least torque scale against α.
 
-    The first curve re-solves :func:`regulator_problem` with the limits
-    scaled; the second compiles the least-input-bound problem once, with α as
-    a parameter.
+    Each curve is one problem compiled once: the first has the torque scale
+    as a DPP parameter (:func:`_tradeoff_problem`, solved at
+    REGULATOR_ALPHA), the second the decay rate (the least-input-bound
+    problem).
 
     Returns
     -------
@@ -527,9 +690,9 @@ def tradeoff_curves(
         "decay": {"alpha", "least scale"} (nan where not certified).
     """
     q1, q2 = [], []
+    prob = _tradeoff_problem(params)
     for s in scales:
-        prob, _, _ = regulator_problem(params, torque_scale=s)
-        out = prob.try_solve(REGULATOR_ALPHA)
+        out = prob.try_solve(REGULATOR_ALPHA, values={"torque_scale2": float(s) ** 2})
         e = (
             ellipsoid_extents(out.design.X)
             if out.design is not None
