@@ -1,13 +1,17 @@
 """Print the regulator's targets and time its design and trade-off curves.
 
-Run: python benchmarks/bench_regulator.py
+Run: python benchmarks/bench_regulator.py [repeats]
+
+Times are wall clock (best of ``repeats``) and, beside them, the process
+CPU time of the same call, which a loaded machine inflates less.
 """
 
+import os
+import sys
 import time
 import warnings
 
 import numpy as np
-from _timing import best_time
 
 from tspaper.arm import PAPER_PARAMS as P
 from tspaper.arm import designs
@@ -16,43 +20,80 @@ from tspaper.ts import lmi
 warnings.filterwarnings("ignore", message="Solution may be inaccurate")
 
 
-def main():
-    t, d = best_time(lambda: designs.certified_design(P), 3)
+def timed(fn, repeat):
+    """Best wall time and best CPU time of ``repeat`` calls, and the last result."""
+    wall, cpu, out = float("inf"), float("inf"), None
+    for _ in range(repeat):
+        t0, c0 = time.perf_counter(), time.process_time()
+        out = fn()
+        wall = min(wall, time.perf_counter() - t0)
+        cpu = min(cpu, time.process_time() - c0)
+    return wall, cpu, out
+
+
+def main(repeat=3):
+    import control  # noqa: F401  (imported once, outside the timings)
+
+    print(f"load average before: {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
+    # Compile: a fresh problem each time (blocks, cvxpy canonicalisation).
+    t_compile, c_compile, prob = timed(
+        lambda: (lambda p: (p.compile(), p)[1])(designs.regulator_problem(P)[0]),
+        repeat,
+    )
+    # One solve on the compiled problem: clarabel, unpacking, numpy re-check.
+    t_solve, c_solve, pdc = timed(lambda: prob.solve(designs.REGULATOR_ALPHA), repeat)
+    print(
+        f"regulator LMIs ({pdc.rules} rules, relaxation {pdc.relaxation!r}, "
+        f"{len(prob.problem.constraints)} cvxpy constraints)"
+    )
+    print(
+        f"  compile:   {t_compile:6.2f} s wall, {c_compile:6.2f} s CPU "
+        f"(best of {repeat})"
+    )
+    print(
+        f"  one solve: {t_solve:6.2f} s wall, {c_solve:6.2f} s CPU "
+        f"(best of {repeat}; solver {pdc.solve_time:.2f} s)  (target <= 1 s)"
+    )
+
+    def fresh_design():
+        designs.certified_design.cache_clear()
+        designs._set_point_problem.cache_clear()
+        return designs.certified_design(P)
+
+    t_all, c_all, d = timed(fresh_design, 1)
+    print(
+        f"  certified_design from scratch (compile, solve, sampled-rate search): "
+        f"{t_all:6.2f} s wall, {c_all:6.2f} s CPU"
+    )
     pdc = d.pdc
     r = pdc.rules
     poles = lmi.closed_loop_eigenvalues(pdc)[np.arange(r), np.arange(r)]
-    prob, _, _ = designs.regulator_problem(P)
-    t_compile = prob.compile()
-    t0 = time.perf_counter()
-    prob.solve(designs.REGULATOR_ALPHA)
-    t_solve = time.perf_counter() - t0
     legacy = designs.legacy_design(P)
     ext = designs.ellipsoid_extents(d.X, d.ellipsoid_level)
     old = designs.ellipsoid_extents(legacy.X, lmi.invariant_level(legacy))
-    worst = lmi.sampled_certificate(pdc, d.sample_period).worst
     print(
         f"fastest vertex mode:        {np.abs(poles).max():8.1f} 1/s   (target <= 200)"
     )
     print(f"max_j ||F_j||_2:            {pdc.gain_norm:8.1f} N m/rad (target <= 300)")
-    print(
-        f"1 kHz ZOH vertex spectral radius: "
-        f"{lmi.sampled_data_check(pdc, d.sample_period).spectral_radius.diagonal().max():.6f}"
-    )
-    print(
-        f"1 kHz sampled certificate at alpha = {d.alpha}: worst block {worst:.3g} "
-        f"({'certified' if worst < 0 else 'not certified'})"
-    )
+    rho = lmi.sampled_data_check(pdc, d.sample_period).spectral_radius.diagonal()
+    print(f"1 kHz ZOH vertex spectral radius: {rho.max():.6f}")
+    for a, w in d.sampled_trials:
+        print(
+            f"1 kHz sampled certificate at alpha = {a:.2f}: worst block {w:.3g} "
+            f"({'certified' if w < 0 else 'not certified'})"
+        )
+    print(f"delivered decay rate: {d.alpha:.2f} 1/s (LMIs solved at {pdc.alpha:.2f})")
     print(
         f"guaranteed |q1|, |q2|: {ext[0]:.3f}, {ext[1]:.3f} rad "
         f"(legacy {old[0]:.3f}, {old[1]:.3f})"
     )
+    t, c, _ = timed(lambda: designs.tradeoff_curves(P), 1)
     print(
-        f"design (best of 3, compile included): {t:6.2f} s; "
-        f"compile {t_compile:5.2f} s + solve {t_solve:5.2f} s  (target <= 1 s)"
+        f"trade-off curves (8 solves, 2 compiled problems): {t:6.2f} s wall, "
+        f"{c:6.2f} s CPU (target <= 20 s)"
     )
-    t, _ = best_time(lambda: designs.tradeoff_curves(P), 1)
-    print(f"trade-off curves:                    {t:6.2f} s (target <= 20 s)")
+    print(f"load average after: {os.getloadavg()[0]:.2f}")
 
 
 if __name__ == "__main__":
-    main()
+    main(int(sys.argv[1]) if len(sys.argv) > 1 else 3)
