@@ -33,6 +33,8 @@ launch_buttons:
 sphinx:
   local_extensions:
     tspaper_cache: book/_ext
+    # MathJax from $TSPAPER_MATHJAX_DIR when set, so the HTML reads offline.
+    tspaper_mathjax: book/_ext
   config:
     nb_execution_raise_on_error: true
     nb_merge_streams: true

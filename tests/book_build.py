@@ -1,8 +1,12 @@
-"""Build the book once per test session (forced execution, warnings as errors)."""
+"""Build the book once per test session (forced execution, warnings as errors).
+
+With TSPAPER_MATHJAX_DIR set, the book's own extension (book/_ext/
+tspaper_mathjax.py) serves that MathJax from the build, as the browser
+tests need on a machine without the CDN.
+"""
 
 from __future__ import annotations
 
-import os
 import shutil
 import subprocess
 import sys
@@ -35,13 +39,6 @@ def _config(tmp: Path) -> Path:
     cfg["sphinx"]["local_extensions"] = {
         k: str(ROOT / v) for k, v in cfg["sphinx"]["local_extensions"].items()
     }
-    mathjax = os.environ.get("TSPAPER_MATHJAX_DIR")
-    if mathjax:
-        # Serve MathJax from the build itself (the CI machine has no CDN).
-        static = tmp / "static"
-        shutil.copytree(mathjax, static / "mathjax")
-        cfg["sphinx"]["config"]["html_static_path"] = [str(static)]
-        cfg["sphinx"]["config"]["mathjax_path"] = "mathjax/tex-mml-chtml.js"
     path = tmp / "_config.yml"
     path.write_text(yaml.safe_dump(cfg))
     return path

@@ -3,8 +3,10 @@
 Checks: MathJax typeset the equations (no raw TeX left outside code), every
 image and animation frame loaded, no error output or traceback is shown,
 and internal links resolve. Saves screenshots of the scorecard and the
-simulation chapter under ``_build/screenshots``. Without Chromium this
-skips with its reason, unless TSPAPER_REQUIRE_BROWSER=1 (set by .ci/run).
+simulation chapter under ``_build/screenshots``. Without Chromium,
+playwright or a MathJax the pages can load (a local one through
+TSPAPER_MATHJAX_DIR, or the CDN) this skips with its reason, unless
+TSPAPER_REQUIRE_BROWSER=1 (set by .ci/run).
 """
 
 from __future__ import annotations
@@ -46,19 +48,35 @@ class _QuietHandler(http.server.SimpleHTTPRequestHandler):
         pass
 
 
+def _unavailable(reason):
+    if os.environ.get("TSPAPER_REQUIRE_BROWSER") == "1":
+        pytest.fail(f"browser checks required but unavailable: {reason}")
+    pytest.skip(reason)
+
+
 def _need_browser():
-    reason = None
     if CHROMIUM is None:
-        reason = "Chromium is not installed (apt-get install chromium)"
-    else:
-        try:
-            import playwright.sync_api  # noqa: F401
-        except ImportError:
-            reason = "playwright is not installed"
-    if reason:
-        if os.environ.get("TSPAPER_REQUIRE_BROWSER") == "1":
-            pytest.fail(f"browser checks required but unavailable: {reason}")
-        pytest.skip(reason)
+        _unavailable("Chromium is not installed (apt-get install chromium)")
+    try:
+        import playwright.sync_api  # noqa: F401
+    except ImportError:
+        _unavailable("playwright is not installed")
+
+
+def _mathjax_loads(browser, base):
+    """Whether the MathJax script of the pages loads (the CDN may be unreachable)."""
+    from playwright.sync_api import Error
+
+    page = browser.new_page()
+    try:
+        page.goto(urljoin(base, f"{chapters()[0]}.html"), wait_until="load")
+        # The inline configuration defines window.MathJax; only the loaded
+        # script defines MathJax.startup.
+        return page.evaluate("() => Boolean(window.MathJax && MathJax.startup)")
+    except Error:
+        return False
+    finally:
+        page.close()
 
 
 @pytest.fixture(scope="module")
@@ -71,13 +89,26 @@ def site(built_book):
     )
     thread = threading.Thread(target=server.serve_forever, daemon=True)
     thread.start()
+    base = f"http://127.0.0.1:{server.server_address[1]}/"
     from playwright.sync_api import sync_playwright
 
-    with sync_playwright() as pw:
-        browser = pw.chromium.launch(executable_path=CHROMIUM, args=FLAGS)
-        yield browser, f"http://127.0.0.1:{server.server_address[1]}/", built_book.html
-        browser.close()
-    server.shutdown()
+    try:
+        with sync_playwright() as pw:
+            browser = pw.chromium.launch(executable_path=CHROMIUM, args=FLAGS)
+            try:
+                if not _mathjax_loads(browser, base):
+                    local = os.environ.get("TSPAPER_MATHJAX_DIR")
+                    _unavailable(
+                        f"MathJax from TSPAPER_MATHJAX_DIR={local} does not load"
+                        if local
+                        else "MathJax does not load: the CDN is unreachable and "
+                        "TSPAPER_MATHJAX_DIR is unset (see the README)"
+                    )
+                yield browser, base, built_book.html
+            finally:
+                browser.close()
+    finally:
+        server.shutdown()
 
 
 @pytest.mark.parametrize("chapter", chapters())
