@@ -35,6 +35,8 @@ sphinx:
     tspaper_cache: book/_ext
     # MathJax from $TSPAPER_MATHJAX_DIR when set, so the HTML reads offline.
     tspaper_mathjax: book/_ext
+    # {glue:table}: glued DataFrames numbered as tables, not as figures.
+    tspaper_tables: book/_ext
   config:
     nb_execution_raise_on_error: true
     nb_merge_streams: true

@@ -9,6 +9,7 @@ the fast suite alone.
 from __future__ import annotations
 
 import json
+import re
 
 import pytest
 import yaml
@@ -59,3 +60,18 @@ def test_config_forces_what_the_issue_asks(built_book):
     cfg = yaml.safe_load((ROOT / "_config.yml").read_text())
     assert cfg["execute"]["execute_notebooks"] == "cache"
     assert cfg["sphinx"]["config"]["nb_execution_raise_on_error"] is True
+
+
+def test_glued_tables_are_numbered_as_tables(built_book):
+    """A captioned DataFrame is numbered "Table N" ({glue:table}), not "Fig. N"."""
+    wrong = []
+    for chapter in chapters():
+        html = (built_book.html / f"{chapter}.html").read_text()
+        for figure in re.findall(r"<figure\b.*?</figure>", html, re.S):
+            if 'class="dataframe"' in figure and (
+                "tspaper-table" not in figure
+                or '<span class="caption-number">Table ' not in figure
+            ):
+                name = re.search(r'id="([^"]*)"', figure)[1]
+                wrong.append(f"{chapter}: {name}")
+    assert not wrong, f"DataFrames numbered as figures: {wrong}"
