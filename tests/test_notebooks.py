@@ -62,6 +62,56 @@ def test_config_forces_what_the_issue_asks(built_book):
     assert cfg["sphinx"]["config"]["nb_execution_raise_on_error"] is True
 
 
+def _blocks(source: str):
+    """Yield (kind, heading text) for each top-level block of a MyST chapter.
+
+    Kinds: "heading", "code" (a code cell), "label" (``(name)=``) and
+    "other"; a fenced block counts once, whole.
+    """
+    fence = None
+    for line in source.splitlines():
+        if fence:
+            if line.strip() == fence:
+                fence = None
+            continue
+        opening = re.match(r"^(`{3,}|:{3,})", line)
+        if opening:
+            fence = opening.group(1)
+            yield ("code" if "{code-cell}" in line else "other"), None
+        elif line.startswith("#"):
+            yield "heading", line.lstrip("#").strip()
+        elif re.fullmatch(r"\(.+\)=", line.strip()):
+            yield "label", None
+        elif line.strip():
+            yield "other", None
+
+
+@pytest.mark.parametrize("chapter", chapters())
+def test_every_section_starts_with_prose(chapter):
+    """No heading is followed directly by a code cell (labels aside)."""
+    bare, heading, first = [], None, False
+    for kind, text in _blocks((BOOK / f"{chapter}.md").read_text()):
+        if kind == "heading":
+            heading, first = text, True
+        elif kind != "label" and first:
+            if kind == "code" and heading is not None:
+                bare.append(heading)
+            first = False
+    assert not bare, f"{chapter}: sections that open with a code cell: {bare}"
+
+
+@pytest.mark.parametrize("chapter", chapters())
+def test_checks_come_in_series(chapter):
+    """The "Check N" headings of a chapter number 1, 2, ..., never one alone."""
+    numbers = [
+        int(m.group(1))
+        for kind, text in _blocks((BOOK / f"{chapter}.md").read_text())
+        if kind == "heading" and (m := re.match(r"Check (\d+)\b", text))
+    ]
+    if numbers:
+        assert numbers == list(range(1, len(numbers) + 1)) and len(numbers) > 1
+
+
 def test_glued_tables_are_numbered_as_tables(built_book):
     """A captioned DataFrame is numbered "Table N" ({glue:table}), not "Fig. N"."""
     wrong = []
