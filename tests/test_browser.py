@@ -2,11 +2,11 @@
 
 Checks: MathJax typeset the equations (no raw TeX left outside code), every
 image and animation frame loaded, no error output or traceback is shown,
-and internal links resolve. Saves screenshots of the scorecard and the
-simulation chapter under ``_build/screenshots``. Without Chromium,
-playwright or a MathJax the pages can load (a local one through
-TSPAPER_MATHJAX_DIR, or the CDN) this skips with its reason, unless
-TSPAPER_REQUIRE_BROWSER=1 (set by .ci/run).
+internal links resolve, and nothing is wider than the content column.
+Saves screenshots of the scorecard and the simulation chapter under
+``_build/screenshots``. Without Chromium, playwright or a MathJax the pages
+can load (a local one through TSPAPER_MATHJAX_DIR, or the CDN) this skips
+with its reason, unless TSPAPER_REQUIRE_BROWSER=1 (set by .ci/run).
 """
 
 from __future__ import annotations
@@ -188,3 +188,115 @@ def test_scorecard_fits_the_column_and_colours_every_verdict(site):
     shots.mkdir(parents=True, exist_ok=True)
     page.screenshot(path=str(shots / "scorecard-1300px.png"), full_page=True)
     page.close()
+
+
+# Elements that must fit the content column, and the column itself.
+COLUMN = "article.bd-article"
+WIDE = {
+    "display equation": 'mjx-container[display="true"]',
+    "code": "div.highlight pre",
+    "table": "table",
+    # Any other output (images, HTML); outputs holding one of the elements
+    # above are measured through that element.
+    "output": ".cell_output > .output",
+}
+SCROLL_INTENDED = "tspaper-scroll"
+
+OVERFLOWS = """async ([column, wide, scroll]) => {
+  if (window.MathJax && MathJax.startup) { await MathJax.startup.promise; }
+  document.querySelectorAll('details').forEach(d => { d.open = true; });
+  await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
+  const col = document.querySelector(column);
+  if (!col) return null;
+  const cs = getComputedStyle(col), box = col.getBoundingClientRect();
+  const px = (style, side) =>
+    parseFloat(style['padding' + side]) + parseFloat(style['border' + side + 'Width']);
+  const left = box.left + px(cs, 'Left'), right = box.right - px(cs, 'Right');
+  const fits = (l, r) => l >= left - 1 && r <= right + 1;
+  const measured = Object.values(wide).slice(0, -1).join(', ');
+  const heading = e => {
+    const s = e.closest('section'), h = s && s.querySelector('h1, h2, h3, h4');
+    return h ? h.textContent.replace(/#$/, '').trim() : '';
+  };
+  const tex = e => {
+    const doc = MathJax.startup.document;
+    const item = doc ? Array.from(doc.math).find(m => m.typesetRoot === e) : null;
+    return item ? item.math.replace(/\\s+/g, ' ').trim().slice(0, 70) : '';
+  };
+  const found = [];
+  for (const [kind, selector] of Object.entries(wide)) {
+    col.querySelectorAll(selector).forEach(e => {
+      if (kind === 'output' && e.querySelector(measured)) return;
+      const b = e.getBoundingClientRect();
+      if (b.width === 0 && b.height === 0) return;
+      const frame = e.clientWidth ? b.width - e.clientWidth : 0;
+      const width = Math.max(b.width, e.scrollWidth + frame);
+      if (fits(b.left, b.left + width)) return;
+      const wrapper = e.closest('.' + scroll);
+      if (wrapper && col.contains(wrapper)) {
+        const w = wrapper.getBoundingClientRect();
+        if (fits(w.left, w.right)) return;
+      }
+      const item = {kind, section: heading(e), width: Math.round(width),
+                    column: Math.round(right - left),
+                    past: Math.round(Math.max(b.left + width - right, left - b.left))};
+      if (kind === 'display equation') item.tex = tex(e);
+      if (kind === 'code') {
+        const lines = e.textContent.split('\\n');
+        const probe = document.createElement('span');
+        probe.textContent = 'x'.repeat(100);
+        e.appendChild(probe);
+        const char = probe.getBoundingClientRect().width / 100;
+        probe.remove();
+        const ps = getComputedStyle(e);
+        const inner = e.clientWidth - parseFloat(ps.paddingLeft)
+          - parseFloat(ps.paddingRight);
+        item.fits = Math.floor(inner / char + 1e-6);
+        item.longest = Math.max(...lines.map(l => l.length));
+        item.line = lines.find(l => l.length === item.longest).trim().slice(0, 60);
+      }
+      found.push(item);
+    });
+  }
+  return found;
+}"""
+
+
+def _describe(item):
+    where = f'{item["kind"]} in "{item["section"]}": {item["width"]} px wide,'
+    where += f" {item['past']} px past the column ({item['column']} px)"
+    if "tex" in item:
+        where += f" ({item['tex']} ...)"
+    if "longest" in item:
+        where += (
+            f" (a line of {item['longest']} characters; the block fits "
+            f"{item['fits']}: {item['line']} ...)"
+        )
+    return where
+
+
+@pytest.mark.parametrize("chapter", chapters())
+def test_nothing_is_wider_than_the_column(site, chapter):
+    """At 1300 px no display equation, code block or table is wider than the column.
+
+    The column is the content box of ``article.bd-article`` (its width less
+    its padding). Checked: MathJax display equations, code cells' source
+    (``div.highlight pre``), every table, and any other cell output. Cells
+    collapsed by ``hide-input`` are opened first, as a reader would.
+
+    An element's width is what it needs to show all of its content (its
+    scrollWidth, plus borders): an equation that MathJax lets scroll, or a
+    table whose wrapper scrolls, counts at its full width, because a reader
+    sees it cut off. 1 px is allowed for rounding. The one exception is
+    scrolling by intent: an element inside a wrapper of class
+    ``tspaper-scroll`` fits if that wrapper fits the column.
+    """
+    browser, base, _ = site
+    page = browser.new_page(viewport={"width": 1300, "height": 900})
+    page.goto(urljoin(base, f"{chapter}.html"), wait_until="load")
+    found = page.evaluate(OVERFLOWS, [COLUMN, WIDE, SCROLL_INTENDED])
+    page.close()
+    assert found is not None, f"no {COLUMN} on {chapter}"
+    assert not found, f"{len(found)} too wide on {chapter}:\n" + "\n".join(
+        map(_describe, found)
+    )
