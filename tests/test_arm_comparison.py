@@ -59,7 +59,7 @@ def test_pid_gains_place_a_triple_pole_at_minus_omega():
         np.testing.assert_allclose(roots, -7.0, atol=1e-3)
 
 
-def test_lqr_schedule_stabilises_every_linearisation(setup):
+def test_lqr_schedule_stabilises_every_linearisation():
     t = np.arange(0, SHORT.duration, 1e-3)
     ref = SHORT.reference(t, P)
     times, K = controllers.lqr_schedule(P, ref, 10.0, every=100)
@@ -123,10 +123,13 @@ def test_the_arm_sample_is_seeded_and_inside_its_ranges():
 
 
 def test_a_stack_runs_each_part_as_if_alone():
-    pid = lambda: controllers.PID(
-        *controllers.pid_gains(P, 10.0, [1.3, -1.7]), params=P, compensation="gravity"
-    )
-    ct = lambda: controllers.ComputedTorque(P, omega=15.0)
+    def pid():
+        gains = controllers.pid_gains(P, 10.0, [1.3, -1.7])
+        return controllers.PID(*gains, params=P, compensation="gravity")
+
+    def ct():
+        return controllers.ComputedTorque(P, omega=15.0)
+
     stack = cmp.Stack([(pid(), 2), (ct(), 1)])
     res = stack.split(
         batch.simulate_batch(stack, batch.ArmBatch.of(P, size=3), path=SHORT)
@@ -178,7 +181,10 @@ def test_monte_carlo_is_the_same_in_one_or_two_processes(setup):
 
 def test_every_controller_sees_the_same_noise_on_the_same_arm(setup):
     sample = cmp.sample_arms(3, seed=2)
-    build = lambda: cmp.FAMILIES["pid+G"].build(setup, np.array([8.0]))
+
+    def build():
+        return cmp.FAMILIES["pid+G"].build(setup, np.array([8.0]))
+
     twin = cmp.Stack([(build(), 3), (build(), 3)])
     res = twin.split(
         batch.simulate_batch(

@@ -4,6 +4,7 @@ import pytest
 from tspaper.arm import PAPER_PARAMS as P
 from tspaper.arm import dynamics as d
 from tspaper.arm.premises import PAPER_REGION, premise_bounds, premise_index, sinc_range
+from tspaper.arm.trajectory import DEFAULT_PATH
 from tspaper.ts import search_bounds
 
 
@@ -12,9 +13,12 @@ def bounds():
     return premise_bounds(P, PAPER_REGION)
 
 
-def test_region_box_has_the_paper_limits():
-    assert PAPER_REGION.box.shape == (4, 2)
-    assert np.allclose(PAPER_REGION.box[:, 1], [np.pi, np.pi, 15, 15])
+def test_the_tracking_reference_stays_inside_the_paper_region():
+    # The T-S model is exact on the region only: the reference the tracking
+    # comparison follows (our reading of the paper's path, elbow included)
+    # must lie inside it, angles and speeds alike.
+    ref = DEFAULT_PATH.reference(np.linspace(0, DEFAULT_PATH.duration, 2001), P)
+    assert PAPER_REGION.contains(ref.x).all()
 
 
 def test_analytic_bounds_agree_with_global_search(bounds):

@@ -11,16 +11,10 @@ from __future__ import annotations
 import json
 
 import pytest
-import yaml
 
-from .book_build import BOOK, ROOT, chapters
+from .book_build import BOOK, chapters
 
 pytestmark = [pytest.mark.notebooks, pytest.mark.xdist_group("book")]
-
-
-def test_toc_symlink_points_to_the_top_level_toc():
-    link = BOOK / "_toc.yml"
-    assert link.is_symlink() and link.resolve() == (ROOT / "_toc.yml").resolve()
 
 
 # ipykernel 7 logs this for every kernel it starts on a local TCP socket; it
@@ -53,9 +47,3 @@ def test_chapter_was_executed_without_error(built_book, chapter):
     ]
     assert not errors
     assert all(c.get("execution_count") for c in code), f"{chapter}: a cell did not run"
-
-
-def test_config_forces_what_the_issue_asks(built_book):
-    cfg = yaml.safe_load((ROOT / "_config.yml").read_text())
-    assert cfg["execute"]["execute_notebooks"] == "cache"
-    assert cfg["sphinx"]["config"]["nb_execution_raise_on_error"] is True

@@ -1,7 +1,9 @@
 """The scorecard registry, the regression values, and the reproduce command.
 
 Expected values live in ``tests/expected.json``. After an intended change,
-regenerate them with ``TSPAPER_UPDATE_EXPECTED=1 pytest tests/test_claims.py``
+regenerate them with
+``TSPAPER_UPDATE_EXPECTED=1 pytest tests/test_paper_claims.py`` (the
+comparison then skips: it would compare the fresh values with themselves)
 and review the diff.
 """
 
@@ -38,13 +40,15 @@ EXPECTED = Path(__file__).with_name("expected.json")
 #   values), so 1e-3 would flag equally valid solutions; 1e-2 leaves a
 #   factor two above that spread and is still far below every difference a
 #   verdict rests on (the T-S and PID rows differ by factors 10 to 50).
-# - certified_alpha is a constant of the design.
+#
+# Only computed values are stored: inputs of a design (such as the legacy
+# design's decay rate alpha, a constant it is given) would compare a
+# constant with itself.
 TOLERANCES = {
     "table1": 1e-8,
     "table4": [[1e-2] * 4, [1e-8] * 4],
     "tracking_gain_norm": 1e-3,
     "certified_gain_norm": 1e-3,
-    "certified_alpha": 0.0,
     "fair_tracking_error": 2e-2,
 }
 
@@ -63,7 +67,6 @@ def _key_results(computed):
     return {
         "table1": computed["table1"],
         "table4": computed["table4"],
-        "certified_alpha": cert.alpha,
         "certified_gain_norm": cert.gain_norm,
         "tracking_gain_norm": track.gain_norm,
         "fair_tracking_error": [
@@ -77,11 +80,6 @@ def test_values_hold_only_claims_and_the_rest_is_in_named_fields(computed):
     ids = {e["id"] for e in claims.load_registry()}
     assert set(computed.values) == ids
     assert computed.runs and computed.fair.runs and "rmse" in computed.details
-
-
-def test_every_registry_claim_has_a_computed_value(computed):
-    missing = [e["id"] for e in claims.load_registry() if e["id"] not in computed]
-    assert not missing
 
 
 def test_every_claim_links_to_a_labelled_cell_of_its_chapter():
@@ -105,6 +103,7 @@ def test_key_results_match_the_stored_expected_values(computed):
     fresh = _key_results(computed)
     if os.environ.get("TSPAPER_UPDATE_EXPECTED") == "1":
         EXPECTED.write_text(json.dumps(fresh, indent=1))
+        pytest.skip(f"expected values written to {EXPECTED}; review the diff")
     expected = json.loads(EXPECTED.read_text())
     problems = []
     for key, want in expected.items():
