@@ -165,6 +165,7 @@ def test_fair_comparison_picks_the_best_point_within_the_budget(setup):
     assert set(summary["families"]) == set(cmp.FAMILIES)
 
 
+@pytest.mark.slow  # a pool of two processes, then the same runs in one
 def test_monte_carlo_is_the_same_in_one_or_two_processes(setup):
     sample = cmp.sample_arms(6, seed=1)
     knob = {"pid+FF": 10.0, "ts-old": 1.0}

@@ -140,6 +140,7 @@ def test_the_certified_tracking_run_stays_in_its_region(runs):
     assert not runs["ts"].left_region
 
 
+@pytest.mark.slow  # every controller again with a ten times finer plant step
 def test_refining_the_plant_step_tenfold_changes_rmse_below_one_percent(design):
     conv = audit.convergence(10, design=design)
     assert max(v for c in conv.values() for v in c.values()) < 0.01

@@ -58,6 +58,8 @@ def _solve_grid(relaxation):
     return first, final, designs
 
 
+# The whole grid (285 points x 5 relaxations, with phase-one diagnoses) takes
+# 20 to 30 s (measured on the 2-core machine): its tests are marked slow.
 @pytest.fixture(scope="module")
 def grid():
     with warnings.catch_warnings():
@@ -69,6 +71,7 @@ def _counts(statuses):
     return {s: int(np.sum(statuses == s)) for s in STATUSES}
 
 
+@pytest.mark.slow
 def test_fang_grid_outcomes_are_classified(grid, record_property):
     report = {}
     for name, (first, final, _) in grid.items():
@@ -88,6 +91,7 @@ def test_fang_grid_outcomes_are_classified(grid, record_property):
     assert not any(unresolved.values()), unresolved
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("weaker, stronger", list(zip(ORDER, ORDER[1:])))
 def test_certified_points_are_nested(grid, weaker, stronger):
     w, s = grid[weaker][1], grid[stronger][1]
@@ -98,12 +102,14 @@ def test_certified_points_are_nested(grid, weaker, stronger):
     assert not violations, f"certified by {weaker}, not by {stronger}: {violations}"
 
 
+@pytest.mark.slow
 def test_the_most_general_relaxation_certifies_strictly_more(grid):
     # Not vacuous: the grid separates the relaxations (Fang et al.'s point).
     n = {name: int(np.sum(grid[name][1] == "certified")) for name in ORDER}
     assert n["fang"] > n["liu-zhang"] > n["kim-lee"] > n["wtg"]
 
 
+@pytest.mark.slow
 def test_every_certified_grid_point_re_verifies(grid):
     # The numpy re-check passed (report.certified) and, independently, the
     # blended closed loop Σ h_i h_j (A_i − B_i F_j) satisfies the Lyapunov
