@@ -56,6 +56,19 @@ class _Progress:
 
 
 def reproduce(out: Path) -> dict:
+    """Recompute every scorecard item and write the results and figures to ``out``.
+
+    Parameters
+    ----------
+    out : Path
+        Output directory (created if missing); receives ``results.json`` and
+        the figures.
+
+    Returns
+    -------
+    dict
+        The results as written to ``results.json``.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -104,6 +117,18 @@ def reproduce(out: Path) -> dict:
 
 
 def main(argv=None) -> int:
+    """Run the command line ``python -m tspaper``.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments, without the program name; ``sys.argv[1:]`` by default.
+
+    Returns
+    -------
+    int
+        The exit status.
+    """
     parser = argparse.ArgumentParser(prog="python -m tspaper")
     sub = parser.add_subparsers(dest="command", required=True)
     rep = sub.add_parser(

@@ -34,7 +34,8 @@ _COLUMNS = ("q1", "q2", "dq1", "dq2")
 class ArmBatch:
     """B arms: lumped coefficients, viscous and Stribeck parameters as (B,) arrays.
 
-    Build it with :meth:`of`; ``params`` keeps the :class:`RobotParams`.
+    Build it with :meth:`of`; ``params`` keeps the
+    :class:`~tspaper.arm.params.RobotParams`.
     """
 
     params: tuple
@@ -53,7 +54,7 @@ class ArmBatch:
         friction: Stribeck | Sequence[Stribeck] = DEFAULT_FRICTION,
         size: int | None = None,
     ) -> ArmBatch:
-        """A batch from parameter sets and frictions (either may be a single one).
+        """Build a batch from parameter sets and frictions (either may be a single one).
 
         ``size`` repeats a single arm ``size`` times (to sweep controller gains
         on one plant).
@@ -75,7 +76,10 @@ class ArmBatch:
                 f"need equally many parameter sets and frictions, got "
                 f"{len(ps)} and {len(fs)}"
             )
-        col = lambda seq, name: np.array([getattr(v, name) for v in seq], float)
+
+        def col(seq, name):
+            return np.array([getattr(v, name) for v in seq], float)
+
         coeffs = tuple(np.array(c) for c in zip(*(p.coefficients for p in ps)))
         return cls(
             tuple(ps),
@@ -90,11 +94,12 @@ class ArmBatch:
 
     @property
     def size(self) -> int:
+        """Number of arms B."""
         return len(self.k1)
 
 
 def stribeck_batch(dq1, dq2, net1, net2, i11, i12, i22, arms: ArmBatch):
-    """Friction torques and stuck flags of :meth:`Stribeck.torques`, on (B,) arrays."""
+    """Apply :meth:`.Stribeck.torques` to (B,) arrays: friction torques, stuck flags."""
     ts, tc, vs, band = arms.tau_s, arms.tau_c, arms.v_s, arms.v_stick
 
     def slip(v):
@@ -173,10 +178,11 @@ class BatchResult:
 
     @property
     def size(self) -> int:
+        """Number of arms B."""
         return len(self.rmse)
 
     def take(self, index) -> BatchResult:
-        """The arms selected by ``index`` (a slice or an index array)."""
+        """Return the arms selected by ``index`` (a slice or an index array)."""
         per_arm = {
             n: getattr(self, n)[index]
             for n in (

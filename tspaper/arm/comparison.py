@@ -105,9 +105,11 @@ class Setup:
     plant_step : float
         RK4 step of the plant (s), the same at every controller rate.
     new : RegulatorDesign
-        The certified regulator at the path start (:func:`designs.path_design`).
+        The certified regulator at the path start
+        (:func:`~tspaper.arm.designs.path_design`).
     old : PDCDesign
-        The first version's tracking gains (:func:`designs.tracking_design`).
+        The first version's tracking gains
+        (:func:`~tspaper.arm.designs.tracking_design`).
     """
 
     params: RobotParams = PAPER_PARAMS
@@ -118,6 +120,7 @@ class Setup:
 
     @cached_property
     def new(self):
+        """The certified regulator at the path start."""
         return designs.path_design(self.params, self.path)
 
     def designs(self, alphas: tuple) -> dict:
@@ -126,6 +129,7 @@ class Setup:
 
     @cached_property
     def old(self):
+        """The first version's tracking gains."""
         return designs.tracking_design(self.params)
 
     @cached_property
@@ -141,6 +145,7 @@ class Setup:
 
     @property
     def torque_limit(self) -> NDArray:
+        """Torque limits (N m) of the certified regulator, per joint."""
         return self.new.torque_limit
 
     def substeps(self, rate: float = 1000.0) -> int:
@@ -148,8 +153,10 @@ class Setup:
         return max(1, int(round(1.0 / (rate * self.plant_step))))
 
     def single_run(self, controller, rate: float = 1000.0, **options):
-        """One run of the single-run loop (:func:`tspaper.arm.simulate.simulate`) on the
-        nominal arm, with this setup's path, friction, noise and plant step.
+        """Run the single-run loop once on the nominal arm.
+
+        The loop is :func:`tspaper.arm.simulate.simulate`, with this setup's
+        path, friction, noise and plant step.
         """
         from .simulate import simulate
 
@@ -349,10 +356,12 @@ class Stack:
         self.size = int(edges[-1])
 
     def prepare(self, ref) -> None:
+        """Prepare every part for the reference ``ref``."""
         for c in self.parts:
             c.prepare(ref)
 
     def __call__(self, k, x, ref, dt) -> NDArray:
+        """Return the (B, 2) torques, each part on its own slice of ``x``."""
         u = np.empty((len(x), 2))
         for c, sl in zip(self.parts, self.slices):
             u[sl] = c(k, x[sl], ref, dt)
@@ -364,7 +373,7 @@ class Stack:
 
 
 def pareto_front(cost: ArrayLike, error: ArrayLike) -> NDArray:
-    """Indices of the non-dominated points (lower cost and lower error are better).
+    """Return the indices of the non-dominated points (lower cost and error are better).
 
     A point is dominated if another has cost <= and error <= with one strict.
     Non-finite points are never on the front. The indices come sorted by cost.
@@ -399,14 +408,15 @@ class Frontier:
 
     @property
     def error(self) -> NDArray:
+        """Joint-angle tracking error of each point (:func:`tracking_error`)."""
         return tracking_error(self.result.rmse)
 
     def front(self, kind: str = "corrective_effort") -> NDArray:
-        """Indices of the Pareto-optimal points, sorted by cost."""
+        """Return the indices of the Pareto-optimal points, sorted by cost."""
         return pareto_front(self.cost(kind), self.error)
 
     def point(self, j: int) -> BatchResult:
-        """The run of swept point ``j`` alone (a batch of one)."""
+        """Return the run of swept point ``j`` alone (a batch of one)."""
         return self.result.take(slice(j, j + 1))
 
     def best_within(self, budget: float, kind: str = "corrective_effort") -> int | None:
@@ -460,7 +470,10 @@ def _run(
 
 
 def _tile(arms: ArmBatch, times: int) -> ArmBatch:
-    rep = lambda v: np.tile(v, times)
+
+    def rep(v):
+        return np.tile(v, times)
+
     return ArmBatch(
         arms.params * times,
         tuple(rep(c) for c in arms.coeffs),
@@ -555,7 +568,7 @@ def fair_comparison(setup: Setup | None = None, **options) -> FairComparison:
 
 
 def ref_times(setup: Setup, rate: float = 1000.0) -> NDArray:
-    """Sampling instants of a run at ``rate`` along the setup's path."""
+    """Return the sampling instants of a run at ``rate`` along the setup's path."""
     return np.arange(int(round(setup.path.duration * rate)) + 1) / rate
 
 
@@ -565,7 +578,7 @@ def operating_points(setup: Setup, knob: Mapping[str, float], **options) -> dict
 
 
 def with_tip_payload(params: RobotParams, mass: float) -> RobotParams:
-    """The arm carrying a point mass ``mass`` (kg) at the tip of link 2.
+    """Return the arm carrying a point mass ``mass`` (kg) at the tip of link 2.
 
     Link 2's mass, centre of mass and inertia about it are replaced by those
     of the link and the payload together (parallel-axis theorem).
@@ -611,7 +624,10 @@ def sample_arms(
     if n < 1:
         raise ValueError("n must be at least 1")
     rng = np.random.default_rng(seed)
-    u = lambda lo, hi: rng.uniform(lo, hi, n)
+
+    def u(lo, hi):
+        return rng.uniform(lo, hi, n)
+
     f = {
         name: u(1 - spread, 1 + spread) for name in ("m1", "m2", "L1", "L2", "I1", "I2")
     }

@@ -106,9 +106,11 @@ class PID:
         )
 
     def reset(self) -> None:
+        """Zero the integral of the error."""
         self.integral = np.zeros(2)
 
     def prepare(self, ref) -> None:
+        """Reset the integral and precompute the feedforward of ``ref``, if any."""
         self.reset()
         self._ff = (
             _feedforward(ref, self.params)
@@ -117,6 +119,7 @@ class PID:
         )
 
     def __call__(self, k, x, ref, dt) -> NDArray:
+        """Return the torques (..., 2) at sample ``k`` for the measured state ``x``."""
         e = ref.q[k] - x[..., :2]
         u = self.kp * e + self.ki * self.integral + self.kd * (ref.dq[k] - x[..., 2:])
         self.integral = self.integral + e * dt
@@ -126,7 +129,7 @@ class PID:
 def pid_gains(
     params, omega: ArrayLike, q: ArrayLike
 ) -> tuple[NDArray, NDArray, NDArray]:
-    """PID gains placing a triple pole at −ω on each joint's inertia at angles ``q``.
+    """Return PID gains placing a triple pole at −ω on each joint's inertia at angles ``q``.
 
     With m_j = M_jj(q), the loop m s³ + k_D s² + k_P s + k_I = m (s + ω)³ gives
     k_D = 3 m ω, k_P = 3 m ω², k_I = m ω³: the textbook tuning of a joint
@@ -161,9 +164,11 @@ class ComputedTorque:
     name: str = "ct"
 
     def prepare(self, ref) -> None:
+        """Read the bandwidth as an array; nothing depends on ``ref``."""
         self._w = np.asarray(self.omega, float)
 
     def __call__(self, k, x, ref, dt) -> NDArray:
+        """Return the torques (..., 2) at sample ``k`` for the measured state ``x``."""
         w = self._w
         v = (
             ref.ddq[k]
@@ -204,6 +209,7 @@ class PDCTracking:
     scale: ArrayLike = 1.0
 
     def prepare(self, ref) -> None:
+        """Precompute the feedforward of ``ref`` and the flattened gains."""
         self._ff = _feedforward(ref, self.params)
         self._xd = ref.x
         g = np.asarray(self.gains, float)
@@ -212,6 +218,7 @@ class PDCTracking:
         self._x0 = None if self.set_point is None else np.asarray(self.set_point, float)
 
     def __call__(self, k, x, ref, dt) -> NDArray:
+        """Return the torques (..., 2) at sample ``k`` for the measured state ``x``."""
         m, n = self.gains.shape[-2:]
         h = self.memberships(x if self._x0 is None else x - self._x0)
         K = np.einsum("...r,...rk->...k", h, self._flat)
@@ -225,7 +232,7 @@ class PDCTracking:
 
 
 def reference_linearisation(params, ref, step: float = 1e-6) -> tuple[NDArray, NDArray]:
-    """A(t), B(t) of the error dynamics along ``ref`` under the feedforward τ_d + G(q) − G(q_d).
+    """Linearise the error dynamics along ``ref`` under the feedforward τ_d + G(q) − G(q_d).
 
     ė ≈ A(t) e + B(t) v for u = τ_d + G(q) − G(q_d) + v; A by central
     differences of :func:`tspaper.arm.dynamics.forward_dynamics`, B = [0; M(q_d)⁻¹].
@@ -256,7 +263,7 @@ def reference_linearisation(params, ref, step: float = 1e-6) -> tuple[NDArray, N
 
 
 def lqr_schedule(params, ref, omega: float, every: int = 50) -> tuple[NDArray, NDArray]:
-    """LQR gains along the reference (python-control ``lqr``), every ``every`` samples.
+    """Return LQR gains along the reference (python-control ``lqr``), every ``every`` samples.
 
     Weights: Q = diag(ω⁴, ω⁴, ω², ω²), R = diag(m̄)⁻², with m̄ the diagonal
     of M at the start of the reference. On a decoupled joint m q̈ = v this
@@ -304,6 +311,7 @@ class LQRTracking:
     name: str = "lqr"
 
     def prepare(self, ref) -> None:
+        """Precompute the feedforward of ``ref`` and the gains at its samples."""
         self._ff = _feedforward(ref, self.params)
         self._xd = ref.x
         g = np.asarray(self.gains, float)
@@ -316,6 +324,7 @@ class LQRTracking:
         )
 
     def __call__(self, k, x, ref, dt) -> NDArray:
+        """Return the torques (..., 2) at sample ``k`` for the measured state ``x``."""
         e = x - self._xd[k]
         return (
             self._ff[k]
@@ -325,12 +334,12 @@ class LQRTracking:
 
 
 def unchecked_memberships(model):
-    """X -> memberships that never raise; the simulator flags region exits itself."""
+    """Return x -> memberships that never raise; the simulator flags region exits."""
     return lambda x: model.memberships_from_premises(model.premises(x))
 
 
 def clipped_memberships(model):
-    """X -> memberships with the premises clipped to their bounds (always convex).
+    """Return x -> memberships with the premises clipped to their bounds (convex).
 
     Outside the model's premise bounds the blend stays a convex combination
     of the designed gains instead of extrapolating them.

@@ -56,7 +56,7 @@ MATH_BACKEND = SimpleNamespace(
 
 
 def _is_single(*arrays, sizes) -> bool:
-    """True for one state given as 1-D sequences: use the float fast path."""
+    """Return True for one state given as 1-D sequences: use the float fast path."""
     for a, n in zip(arrays, sizes):
         if not (
             (type(a) is np.ndarray and a.shape == (n,))
@@ -269,7 +269,9 @@ def bias_and_mass(q1, q2, dq1, dq2, coeffs, k1, k2, xp=MATH_BACKEND) -> tuple:
 
 
 def configuration_terms(q1, q2, coeffs, xp=MATH_BACKEND) -> tuple:
-    """The angle-dependent part of :func:`bias_and_mass`: (a2 sin q2, G1, G2, m11, m12, m22).
+    """Return the angle-dependent part of :func:`bias_and_mass`.
+
+    The terms are (a2 sin q2, G1, G2, m11, m12, m22).
 
     Split out so that a simulator evaluating friction and the first RK4
     stage at the same angles computes the trigonometry once.

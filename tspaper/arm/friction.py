@@ -44,6 +44,7 @@ class Stribeck:
 
     @property
     def active(self) -> bool:
+        """Whether there is any dry friction (τs > 0)."""
         return self.tau_s > 0
 
     def slip_torque(self, v: float) -> float:

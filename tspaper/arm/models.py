@@ -68,7 +68,7 @@ def _bounds(params, region, bounds):
 def full_model(
     params, region: Region = PAPER_REGION, bounds: ArrayLike | None = None
 ) -> SectorModel:
-    """The exact 2^11 = 2048-rule T-S model of the arm over ``region``."""
+    """Return the exact 2^11 = 2048-rule T-S model of the arm over ``region``."""
     premises, matrices, _ = _arm_functions(params)
     return sector_model(
         premises, _bounds(params, region, bounds), matrices, PREMISE_NAMES, region
@@ -82,7 +82,7 @@ def reduced_model(
     bounds: ArrayLike | None = None,
     dependent: Mapping[str, Mapping[str, float]] | None = None,
 ) -> ReducedModel:
-    """A T-S model of the arm on the premises ``kept``; the others frozen.
+    """Return a T-S model of the arm on the premises ``kept``; the others frozen.
 
     The frozen premises carry the rigorous uncertainty
     ΔA = Σ_k δ_k z_k,r ∂A/∂z_k (:func:`tspaper.ts.uncertainty.frozen_premise_uncertainty`),
@@ -95,7 +95,7 @@ def reduced_model(
     kept : sequence of str
         Premise names, e.g. ``("z5", "z10", "z11")``.
     bounds : array_like (11, 2), optional
-        Computed by :func:`premise_bounds` if omitted.
+        Computed by :func:`~tspaper.arm.premises.premise_bounds` if omitted.
     dependent : mapping, optional
         Premises that are exact linear functions of kept ones (see
         :func:`tspaper.ts.reduction.reduce_premises`).
@@ -117,7 +117,7 @@ def reduced_model(
 def coupled_reduced_model(
     params, region: Region = PAPER_REGION, bounds: ArrayLike | None = None
 ) -> ReducedModel:
-    """A 4-rule model on (z10, z11), with z5 = a3 z11 + a2 z10 substituted.
+    """Return a 4-rule model on (z10, z11), with z5 = a3 z11 + a2 z10 substituted.
 
     z5 is an exact linear function of z10 and z11, so keeping it as a third
     premise only adds vertices the arm cannot reach.
@@ -135,7 +135,7 @@ def coupled_reduced_model(
 def trapezoid_model(
     params, region: Region = PAPER_REGION, bounds: ArrayLike | None = None
 ) -> ReducedModel:
-    """A 4-rule model whose (z10, z11) polytope hugs the reachable curve.
+    """Return a 4-rule model whose (z10, z11) polytope hugs the reachable curve.
 
     On the arm, z5 = a3 z11 + a2 z10 and (z10, z11) lies on the convex curve
     z11 = (1 + sqrt(1 + 4 D a2² z10²)) / (2 D), D = a3 (a1 − a3), parametrised
@@ -235,7 +235,7 @@ def _shape_premise_ranges(region: Region, xs: np.ndarray) -> tuple:
 def gravity_model(
     params, region: Region, set_point: ArrayLike | None = None
 ) -> ReducedModel:
-    """A 16-rule model that keeps the gravity torque as premises.
+    """Return a 16-rule model that keeps the gravity torque as premises.
 
     The state is the error e = x − x* from a rest point x* = (q*, 0)
     (x* = 0, the arm hanging down, by default), and the input v = u − G(q*).
@@ -320,7 +320,7 @@ def dynamics_matrices(params):
 
 
 def descriptor_model(params, region: Region, set_point: ArrayLike | None = None):
-    """The arm as a T-S descriptor system E(q) ė = A(e) e + B v, in error coordinates.
+    """Return the arm as a T-S descriptor system E(q) ė = A(e) e + B v (error coordinates).
 
     E = diag(I, M(q)) is affine in cos q2 (two E-rules); A has the gravity
     slopes σ1, σ12 as premises (four A-rules) and the viscous friction;

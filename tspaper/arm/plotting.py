@@ -68,7 +68,7 @@ def ellipse_projection(X, level: float, idx=(0, 1), n: int = 200):
 
 
 def animate_arms(results: dict, params, path_xy, frames: int = 60, dpi: int = 60):
-    """An HTML5/JS animation of the arm under each controller.
+    """Animate the arm under each controller (HTML5/JS).
 
     ``results`` maps names to :class:`tspaper.arm.simulate.SimResult`;
     ``path_xy`` (N, 2) is the desired tip path. Returns a matplotlib
@@ -197,7 +197,7 @@ JOINT_FIGURES = (
 
 
 def paper_figures(runs: dict, params, published: dict) -> dict:
-    """Every reproduced figure of section 5, keyed fig2, fig34, fig56, …"""
+    """Draw every reproduced figure of section 5, keyed fig2, fig34, fig56, and so on."""
     figs = {"fig2": figure_path(runs, params), "fig34": figure_rmse(runs, published)}
     for name, args in JOINT_FIGURES:
         figs[name] = figure_joints(runs, *args)

@@ -157,7 +157,7 @@ class SensorNoise:
             raise ValueError(f"sigma must be 4 non-negative numbers, got {self.sigma}")
 
     def stream(self, arms: int = 1) -> Callable[[], NDArray]:
-        """A draw function returning (arms, 4) samples, one call per controller sample."""
+        """Return a draw function giving (arms, 4) samples, one call per controller sample."""
         rng = np.random.default_rng(self.seed)
         sigma = np.asarray(self.sigma, float)
         return lambda: rng.standard_normal((arms, 4)) * sigma
@@ -199,6 +199,7 @@ class SimResult:
 
     @property
     def error(self) -> NDArray:
+        """Tracking error x − x_d at every sample."""
         return self.x - self.x_d
 
 

@@ -54,7 +54,7 @@ SYMPY_BACKEND = SimpleNamespace(sin=sp.sin, cos=sp.cos, sinc=lambda v: sp.sin(v)
 
 
 def is_zero(expr: sp.Expr) -> bool:
-    """True when ``simplify(expr) == 0`` (after expanding trigonometry)."""
+    """Return True when ``simplify(expr) == 0`` (after expanding trigonometry)."""
     expr = sp.expand_trig(sp.expand(expr))
     return sp.simplify(expr) == 0
 
@@ -205,12 +205,15 @@ def derive_with_mechanics() -> tuple[sp.Matrix, sp.Matrix]:
     lm = me.LagrangesMethod(L, [q1, q2], forcelist=loads, frame=N)
     lm.form_lagranges_equations()
     plain = {dq1: S.dq1, dq2: S.dq2, q1: S.q1, q2: S.q2}
-    fix = lambda m: sp.simplify(m.subs(plain))
+
+    def fix(m):
+        return sp.simplify(m.subs(plain))
+
     return fix(lm.mass_matrix), fix(lm.forcing)
 
 
 def prove_mechanics_agrees() -> bool:
-    """The ``sympy.physics.mechanics`` equations equal :func:`derive` and eq. (2)."""
+    """Return True iff ``sympy.physics.mechanics`` agrees with :func:`derive` and eq. (2)."""
     S = SYMBOLS
     model = derive()
     M, forcing = derive_with_mechanics()
@@ -219,7 +222,7 @@ def prove_mechanics_agrees() -> bool:
 
 
 def paper_eq2() -> sp.Matrix:
-    """The torques of eq. (2) as printed, with a1…a5 as printed."""
+    """Return the torques of eq. (2) as printed, with a1…a5 as printed."""
     S = SYMBOLS
     a1, a2, a3, a4, a5 = lumped_coefficients(S)
     c, s = sp.cos(S.q2), sp.sin(S.q2)
@@ -258,7 +261,7 @@ def premise_expressions(sinc=None) -> list[sp.Expr]:
 
 
 def state_matrices_in_z() -> tuple[sp.Matrix, sp.Matrix]:
-    """A(z) and B(z) in the symbols z1…z11, from the numeric kernel."""
+    """Return A(z) and B(z) in the symbols z1…z11, from the numeric kernel."""
     S = SYMBOLS
     a_rows, b_rows = dynamics._matrix_entries(list(S.z), S)
     A = sp.Matrix([[0, 0, 1, 0], [0, 0, 0, 1], a_rows[0], a_rows[1]])
@@ -321,7 +324,7 @@ def witness_value(residual: sp.Matrix, digits: int = 30) -> float:
 
 
 def printed_premise_variants(sinc=None) -> dict[str, dict[str, sp.Expr]]:
-    """The readings of the printed z's that differ from the corrected ones.
+    """Return the readings of the printed z's that differ from the corrected ones.
 
     Returns a mapping ``name -> {"printed": expr, "corrected": expr,
     "why": str}`` for every premise whose printed form (as the OCR reads it)
@@ -392,7 +395,7 @@ def printed_premises(sinc=None) -> list[sp.Expr]:
 
 
 def numeric_premises(premises: list[sp.Expr], params):
-    """A vectorised numeric function x (..., 4) -> z (..., 11) for ``premises``.
+    """Compile ``premises`` to a vectorised function x (..., 4) -> z (..., 11).
 
     Build ``premises`` with ``sinc=sympy.sinc`` so that the code is finite
     where an angle is zero.
@@ -413,7 +416,7 @@ def numeric_premises(premises: list[sp.Expr], params):
 
 
 def corrections_table() -> list[dict[str, object]]:
-    """Printed / corrected / why, with a symbolic verdict for each premise.
+    """Tabulate printed / corrected / why, with a symbolic verdict for each premise.
 
     For each premise listed by :func:`printed_premise_variants`, substitute
     its printed form alone into A(z) x + B(z) u and report the residual
@@ -442,10 +445,10 @@ def corrections_table() -> list[dict[str, object]]:
 
 
 def prove_eq2() -> bool:
-    """True iff the derived torques equal eq. (2) identically."""
+    """Return True iff the derived torques equal eq. (2) identically."""
     return all(is_zero(e) for e in derive().tau() - paper_eq2())
 
 
 def prove_state_space() -> bool:
-    """True iff A(z(x)) x + B(z(x)) u equals f(x, u) identically."""
+    """Return True iff A(z(x)) x + B(z(x)) u equals f(x, u) identically."""
     return _residual_is_zero(state_space_residual())

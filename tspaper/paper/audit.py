@@ -55,7 +55,7 @@ def paper_reduced_model(
     uncertainty: str = "paper",
     bounds: ArrayLike | None = None,
 ) -> ReducedModel:
-    """The paper's 8-rule model: premises z5, z10, z11 in Table 2's vertex order.
+    """Return the paper's 8-rule model: premises z5, z10, z11 in Table 2's vertex order.
 
     Parameters
     ----------
@@ -73,7 +73,7 @@ def paper_reduced_model(
 
 
 def symmetric_input_vertices(model: ReducedModel) -> list[tuple[NDArray, NDArray]]:
-    """The 8-rule vertices with B21 = −z5 in place of −(a3 z11 + a2 z10).
+    """Return the 8-rule vertices with B21 = −z5 in place of −(a3 z11 + a2 z10).
 
     On every state the two entries are equal (both are −m12/det M), so the
     choice is as exact as the printed one; at the vertices, where z5, z10
@@ -123,7 +123,7 @@ def membership_pairing(
 
 
 def printed_pid(params=PAPER_PARAMS, compensation: str = "none") -> PID:
-    """The paper's PID: K_P = −81.5, K_I = −6.34, K_D = −124.5 for e = q − q_d.
+    """Return the paper's PID: K_P = −81.5, K_I = −6.34, K_D = −124.5 for e = q − q_d.
 
     With e = q_d − q, as :class:`tspaper.arm.controllers.PID` defines it, the
     same law has the opposite signs. ``compensation`` as in
@@ -197,10 +197,10 @@ def printed_theorem1(
     gains: ArrayLike | None = None,
     solver: str = "CLARABEL",
 ) -> float:
-    """Theorem 1 exactly as printed: phase-one value of its LMIs (negative: feasible).
+    """Return the phase-one value of Theorem 1's LMIs as printed (negative: feasible).
 
     The printed conditions are Ξ_ii < 0 and Ξ_ij + Ξ_ji < 0 with
-    Ξ_ij = [[Υ_ij, *], [W_a P, −γ I]],
+    ``Ξ_ij = [[Υ_ij, *], [W_a P, −γ I]]``,
     Υ_ij = A_i P − B_i M_j + P A_iᵀ − M_jᵀ B_iᵀ + 2αP, one scalar γ, and
     no γ H Hᵀ term (the W_b rows vanish: no premise of B is frozen). Here P
     is the printed name of the LMI variable. The value returned is the least

@@ -109,7 +109,7 @@ PID_GAINS = {"KP": -81.5, "KI": -6.34, "KD": -124.5}
 
 
 def exponent_readings(bounds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The power of ten that brings each printed Table 1 mantissa closest to ours.
+    """Find the power of ten that brings each printed Table 1 mantissa closest to ours.
 
     Parameters
     ----------

@@ -55,7 +55,7 @@ def _chip(verdict: str, text: str | None = None) -> str:
 
 
 def _short(text: str, row: Verdict) -> str:
-    """The text itself if short, else a link to the cell that shows it."""
+    """Return the text itself if short, else a link to the cell that shows it."""
     if len(text) <= SHORT:
         return escape(text)
     label = row.item.split(",")[0]

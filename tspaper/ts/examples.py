@@ -30,7 +30,7 @@ FANG2006_B_GRID = np.arange(0.0, 9.0 + 1e-9, 0.5)
 
 
 def fang2006_vertices(a, b) -> list:
-    """The three rules of Fang, Liu, Kau, Hong & Lee (2006), Example 1.
+    """Return the three rules of Fang, Liu, Kau, Hong & Lee (2006), Example 1.
 
     ``a`` and ``b`` may be numbers or cvxpy parameters (the matrices are
     affine in them, so a problem compiled once serves the whole grid).
@@ -104,6 +104,7 @@ class CartPendulum:
 
     @property
     def a(self) -> float:
+        """The constant a = 1/(m + M) of the equation of motion."""
         return 1.0 / (self.m + self.M)
 
     def vertices(self) -> list[tuple[NDArray, NDArray]]:

@@ -35,7 +35,7 @@ def centre_radius(bounds: ArrayLike) -> tuple[NDArray, NDArray]:
 
 @dataclass(frozen=True, kw_only=True)
 class ReducedModel(SectorModel):
-    """A :class:`SectorModel` on a subset of premises, plus what it leaves out.
+    """A :class:`~tspaper.ts.sector.SectorModel` on a subset of premises, plus what it leaves out.
 
     Attributes
     ----------
@@ -180,7 +180,7 @@ def reduce_premises(
     region: Region | None = None,
     exact: Matrices | None = None,
 ) -> ReducedModel:
-    """A T-S model on the premises ``kept``; the others at midpoint ± radius.
+    """Return a T-S model on the premises ``kept``; the others at midpoint ± radius.
 
     Parameters
     ----------

@@ -69,7 +69,7 @@ class Region:
 
     @classmethod
     def symmetric(cls, limits: Sequence[float], name: str = "region") -> Region:
-        """The box |x_k| <= limits[k]."""
+        """Return the box |x_k| <= limits[k]."""
         lim = np.asarray(limits, dtype=float)
         if np.any(lim < 0):
             raise ValueError("limits must be non-negative")

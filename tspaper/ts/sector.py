@@ -63,6 +63,7 @@ class SectorModel:
 
     @property
     def rules(self) -> int:
+        """Number of rules r."""
         return self.A.shape[0]
 
     @property
@@ -82,7 +83,7 @@ class SectorModel:
         return np.where(bits == 1, self.bounds[:, 1], self.bounds[:, 0])
 
     def vertices(self) -> list[tuple[NDArray, NDArray]]:
-        """The list of (A_i, B_i)."""
+        """Return the list of (A_i, B_i)."""
         return list(zip(self.A, self.B))
 
     def weights(self, z: ArrayLike, rtol: float = 1e-9) -> NDArray:
@@ -145,7 +146,7 @@ class SectorModel:
         Raises
         ------
         OutsideRegionError
-            If ``x`` is outside :attr:`region` or its premises are outside
+            If ``x`` is outside the ``region`` or its premises are outside
             their bounds.
         """
         x = np.asarray(x, dtype=float)
@@ -322,7 +323,7 @@ def grid_bounds(
 
 
 def vertex_properties(model: SectorModel) -> list[dict[str, object]]:
-    """Controllability and input-matrix properties of each vertex system.
+    """Tabulate controllability and input-matrix properties of each vertex system.
 
     For each (A_i, B_i): the rank and condition number of the
     controllability matrix (python-control ``ctrb``), and the eigenvalues of

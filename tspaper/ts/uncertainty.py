@@ -102,7 +102,7 @@ class NormBounded:
 def frozen_premise_uncertainty(
     dA: ArrayLike, radii: ArrayLike, names: Sequence[str]
 ) -> NormBounded:
-    """The exact bound for premises frozen at their midpoints.
+    """Return the exact bound for premises frozen at their midpoints.
 
     If A(z) is affine in the frozen premises z_k ∈ [z_k,m − z_k,r, z_k,m + z_k,r],
     then A(z) − A(z_m) = Σ_k δ_k z_k,r ∂A/∂z_k with |δ_k| <= 1. Each term is
@@ -178,7 +178,7 @@ class Coverage:
 
 
 def uncertainty_residual(model: ReducedModel, x: ArrayLike) -> NDArray:
-    """The true ΔA(x) = A(x) − Σ h_i(x) A_i of a reduced model, shape (..., n, n)."""
+    """Return the true ΔA(x) = A(x) − Σ h_i(x) A_i of a reduced model, shape (..., n, n)."""
     A_true, _ = model.exact(x)
     A_blend, _ = model.blend(x)
     return A_true - A_blend
@@ -192,7 +192,7 @@ def coverage(
     block: str = "diagonal",
     tol: float = 1e-9,
 ) -> Coverage:
-    """Does the model's uncertainty description cover ΔA(x) at the states ``x``?
+    """Test whether the model's uncertainty description covers ΔA(x) at the states ``x``.
 
     Parameters
     ----------

@@ -61,13 +61,16 @@ class NumpyOps:
 
     @staticmethod
     def bmat(rows):
+        """Assemble a block matrix from a list of rows of blocks."""
         return np.block([[np.asarray(b, float) for b in row] for row in rows])
 
     @staticmethod
     def diag(v):
+        """Return the diagonal matrix with diagonal ``v``."""
         return np.diag(np.asarray(v, float))
 
     def sym(self, name: str, k: int):
+        """Return the slack matrix ``name`` (k × k) from the given values."""
         return self.slack[name]
 
     full = sym
@@ -81,17 +84,20 @@ class CvxpyOps:
 
     @staticmethod
     def bmat(rows):
+        """Assemble a block matrix from a list of rows of blocks."""
         import cvxpy as cp
 
         return cp.bmat(rows)
 
     @staticmethod
     def diag(v):
+        """Return the diagonal matrix with diagonal ``v``."""
         import cvxpy as cp
 
         return cp.diag(v)
 
     def sym(self, name: str, k: int):
+        """Create the symmetric k × k slack variable ``name`` and record it."""
         import cvxpy as cp
 
         var = cp.Variable((k, k), symmetric=True, name=name)
@@ -99,6 +105,7 @@ class CvxpyOps:
         return var
 
     def full(self, name: str, k: int):
+        """Create the k × k slack variable ``name`` (not symmetric) and record it."""
         import cvxpy as cp
 
         var = cp.Variable((k, k), name=name)

@@ -96,10 +96,12 @@ class DescriptorDesign:
 
     @property
     def lyapunov(self) -> NDArray:
+        """The Lyapunov matrix P = X1⁻¹ (V = xᵀ P x)."""
         return np.linalg.inv(self.X1)
 
     @property
     def gain_norm(self) -> float:
+        """Largest spectral norm ‖F_jk‖₂ over the gains."""
         return float(
             max(np.linalg.norm(F, 2) for F in self.F.reshape(-1, *self.F.shape[2:]))
         )
@@ -208,7 +210,8 @@ def design_descriptor_pdc(
     ------
     RuntimeError
         If the solver does not return a point that passes the re-check
-        (:class:`tspaper.ts.lmi.InfeasibleLMI` on a certificate of infeasibility).
+        (:class:`~tspaper.ts.lmi.synthesis.InfeasibleLMI` on a certificate of
+        infeasibility).
     """
     import cvxpy as cp
 
@@ -342,8 +345,11 @@ def descriptor_frozen_check(
 def descriptor_vertex_loops(
     design: DescriptorDesign, period: float | None = None
 ) -> tuple[float, float]:
-    """Fastest mode |λ| of the vertex loops E_k⁻¹(A_i − B_i F_ik), and their largest
-    zero-order-hold spectral radius at ``period`` (nan if not given).
+    """Return the fastest mode and the sampled spectral radius of the vertex loops.
+
+    The loops are E_k⁻¹(A_i − B_i F_ik); the first value is their largest
+    |λ|, the second their largest zero-order-hold spectral radius at
+    ``period`` (nan if not given).
     """
     import control
 

@@ -90,7 +90,7 @@ def _phase_one_problem(
 
 
 def _gamma(ops, uncertainty, multiplier):
-    """The uncertainty multipliers as a variable of the backend, or None."""
+    """Return the uncertainty multipliers as a variable of the backend, or None."""
     import cvxpy as cp
 
     if uncertainty is None:
@@ -239,11 +239,12 @@ def best_margin(
 
 
 def pairwise_feasibility(vertices, alpha: float = 0.0, **kwargs) -> NDArray:
-    """The outcome of the two-rule problem for every pair of vertices.
+    """Return the outcome of the two-rule problem for every pair of vertices.
 
     Entry (i, j) is "certified", "infeasible" or "numerical failure" for the
     problem on {(A_i, B_i), (A_j, B_j)} (the diagonal holds single
-    vertices). Keyword arguments go to :func:`try_design`.
+    vertices). Keyword arguments go to
+    :func:`~tspaper.ts.lmi.synthesis.try_design`.
     """
     vertices = list(vertices)
     r = len(vertices)

@@ -59,7 +59,7 @@ RELAXATIONS: dict[str, Relaxation] = {}
 
 
 def register(name: str, citation: str) -> Callable[[Builder], Builder]:
-    """Decorator: register ``build`` as the relaxation ``name``."""
+    """Return a decorator that registers ``build`` as the relaxation ``name``."""
 
     def wrap(build: Builder) -> Builder:
         if name in RELAXATIONS:
@@ -71,7 +71,7 @@ def register(name: str, citation: str) -> Callable[[Builder], Builder]:
 
 
 def get_relaxation(name: str) -> Relaxation:
-    """The registered relaxation ``name``; a clear error for unknown names."""
+    """Return the registered relaxation ``name``; a clear error for unknown names."""
     try:
         return RELAXATIONS[name]
     except KeyError:
@@ -129,7 +129,7 @@ def tuan(Y, r, k, ops, prefix=""):
 
 
 def _slack_matrix(r, k, ops, prefix, symmetric_offdiag):
-    """The r×r block matrix [X_ij] with X_ji = X_ijᵀ, and its blocks."""
+    """Return the r×r block matrix [X_ij] with X_ji = X_ijᵀ, and its blocks."""
     Xs = {}
     for i in range(r):
         Xs[i, i] = ops.sym(f"{prefix}X{i + 1}{i + 1}", k)
@@ -152,7 +152,7 @@ def _kim_lee_like(Y, r, k, ops, prefix, symmetric_offdiag):
 
 @register("kim-lee", "Kim & Lee (2000), IEEE TFS 8(5):523-534")
 def kim_lee(Y, r, k, ops, prefix=""):
-    """Slack matrices X_ii, X_ij = X_ji symmetric:
+    """Relax with symmetric slack matrices X_ii and X_ij = X_ji.
 
     Υ_ii ≺ X_ii, Υ_ij + Υ_ji ≺ 2 X_ij (i < j), [X_ij]_{i,j=1..r} ≺ 0.
 
@@ -163,7 +163,7 @@ def kim_lee(Y, r, k, ops, prefix=""):
 
 @register("liu-zhang", "Liu & Zhang (2003), Automatica 39(9):1571-1582")
 def liu_zhang(Y, r, k, ops, prefix=""):
-    """Full slack matrices X_ij (i < j), X_ji = X_ijᵀ, X_ii symmetric:
+    """Relax with full slack matrices X_ij (i < j), X_ji = X_ijᵀ, X_ii symmetric.
 
     Υ_ii ≺ X_ii, Υ_ij + Υ_ji ≺ X_ij + X_ijᵀ (i < j), [X_ij]_{i,j=1..r} ≺ 0.
 

@@ -106,6 +106,7 @@ class WorstCase:
 
     @property
     def passed(self) -> bool:
+        """Whether the check passes (the worst value is negative)."""
         return bool(self.worst < 0)
 
 
@@ -119,7 +120,7 @@ def _lyapunov_value(Acl: NDArray, P: NDArray, alpha: float, time: str) -> NDArra
 
 
 def simplex_check(design: PDCDesign, samples: int = 2000, seed: int = 0) -> WorstCase:
-    """The Lyapunov inequality of Σ_i Σ_j h_i h_j (A_i − B_i F_j) + ΔA at sampled h.
+    """Check the Lyapunov inequality of Σ_i Σ_j h_i h_j (A_i − B_i F_j) + ΔA at sampled h.
 
     Memberships are vertices, edge midpoints and Dirichlet samples of the
     simplex; with uncertainty, ΔA = H diag(δ) W at a random vertex of
