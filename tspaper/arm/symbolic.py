@@ -35,6 +35,8 @@ __all__ = [
     "prove_state_space",
     "derive_with_mechanics",
     "prove_mechanics_agrees",
+    "state_matrices_in_z",
+    "WITNESS",
 ]
 
 _names = "m1 m2 L1 L2 r1 r2 I1 I2 k1 k2 g"

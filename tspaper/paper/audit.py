@@ -35,6 +35,8 @@ __all__ = [
     "paper_comparison",
     "table4",
     "convergence",
+    "symmetric_input_vertices",
+    "printed_theorem1",
 ]
 
 
