@@ -33,7 +33,48 @@ launch_buttons:
 sphinx:
   local_extensions:
     tspaper_cache: book/_ext
+    api_reference: book/_ext
+  # The API reference (book/api.md): autosummary writes one page per module,
+  # class and function into book/_autosummary/ (git-ignored) when the build
+  # starts; book/_ext/api_reference.py keeps them across builds and renews
+  # them when the package changes. numpydoc renders the docstrings.
+  extra_extensions:
+    - sphinx.ext.autodoc
+    - sphinx.ext.autosummary
+    - numpydoc
+  # Merge html_theme_options below into Jupyter Book's instead of replacing them.
+  recursive_update: true
   config:
+    # The sidebar lists the API's module pages but not its ~200 class and
+    # function pages (reached from the module pages); a deeper sidebar makes
+    # every page of the book slower to write.
+    html_theme_options:
+      max_navbar_depth: 2
+    templates_path: [_templates]
+    autosummary_generate: true
+    autosummary_ignore_module_all: false
+    autodoc_typehints: signature
+    autodoc_member_order: bysource
+    numpydoc_show_class_members: false
+    numpydoc_class_members_toctree: false
+    # Signatures keep the aliases as written instead of their expansion.
+    autodoc_type_aliases:
+      NDArray: numpy.typing.NDArray
+      ArrayLike: numpy.typing.ArrayLike
+    # The book builds offline (no intersphinx inventories to fetch), so
+    # third-party types in signatures cannot link anywhere; they are shown
+    # as plain names instead of failing the nitpicky build.
+    nitpick_ignore_regex:
+      - [py:class, "(numpy|collections\\.abc|sympy|cvxpy|matplotlib|scipy)\\..*"]
+      # Type aliases that autodoc leaves as written where it cannot evaluate
+      # a signature (dataclass fields, postponed annotations): not linkable.
+      # (A YAML list of pairs: nitpick_ignore would need tuples.)
+      - [py:class, "NDArray|ArrayLike|Matrices"]
+      # Unqualified references in tspaper/ts/lmi/synthesis.py docstrings
+      # (GainBound, InputBound, the dataclass field model, the private
+      # _Context in a signature); drop these once they are qualified.
+      - [py:class, "GainBound|InputBound|tspaper\\.ts\\.lmi\\.synthesis\\._Context"]
+      - [py:attr, model]
     nb_execution_raise_on_error: true
     nb_merge_streams: true
     numfig: true
@@ -41,4 +82,6 @@ sphinx:
     math_eqref_format: "Eq. {number}"
     bibtex_reference_style: author_year
     html_show_copyright: false
-    suppress_warnings: []
+    # autosummary links its generated pages with toctree nodes, which
+    # sphinx-external-toc reports (the chapters themselves have none).
+    suppress_warnings: [etoc.toctree]

@@ -10,5 +10,6 @@ chapters:
   - file: comparison
   - file: conclusions
   - file: other_systems
+  - file: api
   - file: scorecard
   - file: status
