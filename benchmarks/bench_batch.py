@@ -46,7 +46,9 @@ def main(n_arms: int = 1000) -> None:
         f"{'batch':>9s} {'runs/s':>8s} {'vs single':>10s}"
     )
     for name, knob in KNOB.items():
-        make = lambda: cmp.FAMILIES[name].build(setup, np.array([knob]))
+        def make():
+            return cmp.FAMILIES[name].build(setup, np.array([knob]))
+
         make()  # designs solved outside the timing
         t_one, _ = best_time(
             lambda: simulate.simulate(

@@ -27,7 +27,9 @@ fang_system = fang2006_vertices
 
 
 def blended_loops(design, samples=500, seed=0, vertices=None):
-    """Σ h_i A_i − (Σ h_i B_i)(Σ h_j F_j) at the vertices, edge midpoints and
+    """Return the blended closed loops Σ h_i A_i − (Σ h_i B_i)(Σ h_j F_j).
+
+    The memberships h are the vertices, the edge midpoints and ``samples``
     Dirichlet samples of the simplex.
     """
     A, B = (design.A, design.B) if vertices is None else vertices

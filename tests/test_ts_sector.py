@@ -5,30 +5,24 @@ import pytest
 
 from tspaper.ts import (
     OutsideRegionError,
-    Region,
     affine_coefficients,
     grid_bounds,
     search_bounds,
     sector_model,
     vertex_properties,
 )
+from tspaper.ts.examples import simple_pendulum
+
+
+def _pendulum():
+    return simple_pendulum(g_over_l=9.81, angle=np.pi, rate=5.0)
 
 
 def _pendulum_matrices(z, g_l=9.81):
-    """X = (θ, θ'), θ'' = −(g/l) sin θ + u = −(g/l) z θ + u, z = sin θ / θ."""
-    base = np.array([[[0, 1], [0, 0]], [[0, 0], [-g_l, 0]]], float)
-    A = np.einsum("...k,kij->...ij", np.concatenate([np.ones_like(z), z], -1), base)
+    """Return the pendulum's A(z) and B, written out by hand."""
+    A = np.zeros(z.shape[:-1] + (2, 2))
+    A[..., 0, 1], A[..., 1, 0] = 1.0, -g_l * z[..., 0]
     return A, np.broadcast_to([[0.0], [1.0]], z.shape[:-1] + (2, 1))
-
-
-def _pendulum(region=Region.symmetric([np.pi, 5.0])):
-    # sin θ / θ is 1 at θ = 0 and 0 at θ = ±π, its extremes on [−π, π].
-    return sector_model(
-        premises=lambda x: np.sinc(np.asarray(x)[..., :1] / np.pi),
-        bounds=[[0.0, 1.0]],
-        matrices=_pendulum_matrices,
-        region=region,
-    )
 
 
 def test_pendulum_model_reproduces_the_nonlinear_vector_field():

@@ -52,7 +52,10 @@ def _escape_docstring(app, what, name, obj, options, lines):
 
 def _source_hash(srcdir: Path) -> str:
     digest = hashlib.sha256(package_hash().encode())
-    for path in [srcdir / "api.md", *sorted((srcdir / "_templates").rglob("*"))]:
+    for path in [
+        srcdir / "api.md",
+        *sorted((srcdir / "_templates").rglob("*")),
+    ]:
         if path.is_file():
             digest.update(path.read_bytes())
     return digest.hexdigest()[:16]

@@ -13,6 +13,12 @@ import tspaper
 
 
 def package_hash() -> str:
+    """Return a hash of the package sources: 16 hex digits of a SHA-256.
+
+    The digest covers the relative path and the bytes of every ``.py``,
+    ``.yaml`` and ``.json`` file of the installed ``tspaper`` package, in
+    sorted order, so that a change to any of them gives another cache folder.
+    """
     root = Path(tspaper.__file__).parent
     digest = hashlib.sha256()
     for path in sorted(root.rglob("*")):
@@ -24,9 +30,12 @@ def package_hash() -> str:
 
 def _set_cache(app, config):
     build = Path(app.outdir).parent
-    config.nb_execution_cache_path = str(build / ".jupyter_cache" / package_hash())
+    config.nb_execution_cache_path = str(
+        build / ".jupyter_cache" / package_hash()
+    )
 
 
 def setup(app):
+    """Register the hook that sets the cache path once the config is read."""
     app.connect("config-inited", _set_cache, priority=900)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

@@ -26,7 +26,9 @@ def local_mathjax() -> Path | None:
         return None
     path = Path(value).expanduser().resolve()
     if not (path / ENTRY).is_file():
-        raise ConfigError(f"{ENV}={value} has no {ENTRY}: expected MathJax 3 es5")
+        raise ConfigError(
+            f"{ENV}={value} has no {ENTRY}: expected MathJax 3 es5"
+        )
     return path
 
 
@@ -38,7 +40,11 @@ def _set_path(app, config):
 
 def _copy(app, exception):
     source = local_mathjax()
-    if exception is None and source is not None and app.builder.format == "html":
+    if (
+        exception is None
+        and source is not None
+        and app.builder.format == "html"
+    ):
         target = Path(app.outdir) / "_static" / TARGET
         shutil.copytree(source, target, dirs_exist_ok=True)
 

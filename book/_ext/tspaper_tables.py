@@ -38,9 +38,13 @@ class PasteTableDirective(PasteFigureDirective):
             return result
         table = glued_table(figure.rawsource, **figure.attributes)
         table.source, table.line = figure.source, figure.line
-        captions = [c for c in figure.children if isinstance(c, nodes.caption)]
+        captions = [
+            c for c in figure.children if isinstance(c, nodes.caption)
+        ]
         table.extend(captions)
-        table.extend(c for c in figure.children if not isinstance(c, nodes.caption))
+        table.extend(
+            c for c in figure.children if not isinstance(c, nodes.caption)
+        )
         table["classes"].append(CLASS)
         if name is not None:
             self.options["name"] = name
@@ -59,7 +63,8 @@ def _depart(self, node):
 def setup(app):
     """Register the node, its visitors and the directive with Sphinx."""
     visitors = {
-        fmt: (_visit, _depart) for fmt in ("html", "latex", "text", "man", "texinfo")
+        fmt: (_visit, _depart)
+        for fmt in ("html", "latex", "text", "man", "texinfo")
     }
     app.add_enumerable_node(glued_table, "table", **visitors)
     app.add_directive_to_domain("glue", "table", PasteTableDirective)

@@ -47,6 +47,7 @@ __all__ = [
     "TORQUE_MARGIN",
     "REGULATOR_SHAPE",
     "REGULATOR_RELAXATION",
+    "PATH_RELAXATION",
     "REGULATOR_SOLVER_OPTIONS",
     "SAMPLED_ALPHA_GRID",
     "sampled_rate",
@@ -84,6 +85,8 @@ REGULATOR_SHAPE = (1.5, 1.5, 1.0, 1.0)
 #: (:func:`tspaper.ts.lmi.relaxations.tensor`), 81 blocks per family instead of
 #: the 136 of "wtg", each an average of "wtg" blocks, so never more conservative.
 REGULATOR_RELAXATION = "tensor"
+#: The relaxation of the tracking gains (:func:`path_design`).
+PATH_RELAXATION = "wtg"
 #: Solver options of the regulator problems. Clarabel's chordal decomposition
 #: splits each 8 × 8 block into two cliques; on these problems that costs more
 #: time than it saves (measured in benchmarks/bench_regulator.py).
@@ -175,7 +178,7 @@ class RegulatorDesign:
         return self.pdc.gain(e)
 
     def feedback(self, x: ArrayLike) -> NDArray:
-        """The torque without saturation: G(q*) − Σ h_i(e) F_i e."""
+        """Return the torque without saturation: G(q*) − Σ h_i(e) F_i e."""
         e = np.asarray(x, float) - self.set_point
         return self.offset - np.einsum("...ij,...j->...i", self.gain(e), e)
 
@@ -196,7 +199,7 @@ def regulator_problem(
     disk=POLE_DISK,
     relaxation: str = REGULATOR_RELAXATION,
 ) -> tuple[PDCProblem, NDArray, NDArray]:
-    """The regulator's LMIs, compiled once with the decay rate as a parameter.
+    """Build the regulator's LMIs, compiled once with the decay rate as a parameter.
 
     Constraints: the pole disk, the torque bound on the guaranteed ellipsoid
     (``torque_scale`` × the limits minus the gravity offset), and the
@@ -247,7 +250,7 @@ def set_point_design(
     alpha: float = REGULATOR_ALPHA,
     region: Region = REGULATOR_REGION,
 ) -> RegulatorDesign:
-    """The certified regulator for the rest point q* (see :func:`regulator_problem`).
+    """Design the certified regulator for the rest point q* (:func:`regulator_problem`).
 
     On :data:`REGULATOR_REGION` the compiled problem is kept, so that a
     second design for the same arm and set point is one solve.
@@ -326,7 +329,7 @@ def design_times(params=PAPER_PARAMS, repeat: int = 1) -> dict:
 
 @lru_cache(maxsize=4)
 def certified_design(params=PAPER_PARAMS) -> RegulatorDesign:
-    """The regulator to the origin (arm hanging down) that the arm can run.
+    """Design the regulator to the origin (arm hanging down) that the arm can run.
 
     Model: :func:`tspaper.arm.models.gravity_model` (16 rules, gravity as
     premises, Coriolis terms as rigorous uncertainty) on
@@ -345,7 +348,7 @@ def certified_design(params=PAPER_PARAMS) -> RegulatorDesign:
 def path_design(
     params=PAPER_PARAMS, path: LPath = DEFAULT_PATH, alpha: float = REGULATOR_ALPHA
 ) -> RegulatorDesign:
-    """The certified regulator for the start of ``path``: the T-S gains for tracking it.
+    """Design the certified regulator for the start of ``path``: the T-S tracking gains.
 
     :func:`set_point_design` at the first reference point. Its region
     |q − q*| <= 1.5 rad, |q̇| <= 3 rad/s covers the whole L-path, whose
@@ -378,9 +381,12 @@ def path_designs(
 
 @lru_cache(maxsize=8)
 def _path_problem(params, path: LPath) -> tuple:
-    """The regulator LMIs at the start of ``path``, compiled once: (problem, x*, G(q*), limits)."""
+    """Compile the regulator LMIs at ``path``'s start: (problem, x*, G(q*), limits)."""
     xs = np.r_[path.reference(np.array([0.0]), params).q[0], 0.0, 0.0]
-    prob, offset, limit = regulator_problem(params, xs[:2])
+    # The tracking gains keep the WTG relaxation they were compared with:
+    # with "tensor" the design at 0.2 1/s is another point of the solution
+    # set, and it tracks the path far worse (see the comparison chapter).
+    prob, offset, limit = regulator_problem(params, xs[:2], relaxation=PATH_RELAXATION)
     return prob, xs, offset, limit
 
 
@@ -402,7 +408,7 @@ def legacy_design(
     region: Region = CERTIFIED_REGION,
     gain_bound: float = CERTIFIED_GAIN_BOUND,
 ) -> PDCDesign:
-    """The first version's regulator: trapezoid model, gravity as uncertainty, ‖F_i‖ <= μ.
+    """Design the legacy regulator: trapezoid model, gravity as uncertainty, ‖F_i‖ <= μ.
 
     Certified in continuous time on its region; its gains are too high for
     sampling at 1 kHz (see the regulator chapter).
@@ -518,7 +524,7 @@ def _least_scale_problem(
 
 
 def compare_model_forms(params=PAPER_PARAMS, alpha: float = REGULATOR_ALPHA):
-    """The regulator's constraints on the legacy trapezoid model and on the gravity model.
+    """Compare the regulator's LMIs on the trapezoid, gravity and descriptor models.
 
     Returns
     -------
@@ -633,7 +639,7 @@ def descriptor_design(
     alpha: float = REGULATOR_ALPHA,
     region: Region = REGULATOR_REGION,
 ):
-    """The regulator in descriptor form: decay rate, torque bound, largest ellipsoid.
+    """Design the descriptor regulator: decay rate, torque bound, largest ellipsoid.
 
     No pole-region constraint: the descriptor LMIs of
     :mod:`tspaper.ts.lmi.descriptor` do not have one yet.

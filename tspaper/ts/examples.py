@@ -3,7 +3,9 @@
 Holds Example 1 of Fang et al. (2006), the classic map on which relaxations
 are compared (:func:`fang2006_vertices`, :func:`feasibility_map`), and the
 two-rule inverted pendulum on a cart of Wang, Tanaka & Griffin (1996)
-(:class:`CartPendulum`). Nothing here is about the arm of the paper.
+(:class:`CartPendulum`), and the exact two-rule sector model of a simple
+pendulum (:func:`simple_pendulum`). Nothing here is about the arm of the
+paper.
 """
 
 from __future__ import annotations
@@ -15,6 +17,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .lmi.synthesis import PDCProblem
+from .region import Region
+from .sector import SectorModel, sector_model
 
 __all__ = [
     "fang2006_vertices",
@@ -22,6 +26,7 @@ __all__ = [
     "FANG2006_B_GRID",
     "feasibility_map",
     "CartPendulum",
+    "simple_pendulum",
 ]
 
 #: The grid of Fang et al. (2006), Example 1: a = 2, 2.5, …, 9 and b = 0, 0.5, …, 9.
@@ -168,3 +173,58 @@ class CartPendulum:
         x = sol.y.T
         u = np.array([float(np.ravel(control(xi))[0]) for xi in x])
         return t, x, u
+
+
+def simple_pendulum(
+    g_over_l: float = 9.81, angle: float = np.pi, rate: float = 5.0
+) -> SectorModel:
+    """Return the exact sector model of the pendulum θ'' = −(g/l) sin θ + u.
+
+    The state is x = (θ, θ'); with the premise z = sin θ / θ the pendulum is
+    x' = A(z) x + B u, A(z) = [[0, 1], [−(g/l) z, 0]], B = [0, 1]ᵀ, exactly,
+    on the region |θ| <= ``angle``, |θ'| <= ``rate``. There z lies in
+    [sin(angle)/angle, 1], so the model has two rules.
+
+    Parameters
+    ----------
+    g_over_l : float
+        g/l, in 1/s².
+    angle : float
+        The largest |θ|, in rad, at most π (where sin θ / θ is monotone).
+    rate : float
+        The largest |θ'|, in rad/s.
+
+    Returns
+    -------
+    SectorModel
+
+    Raises
+    ------
+    ValueError
+        If ``angle`` is not in (0, π].
+
+    Examples
+    --------
+    >>> pend = simple_pendulum()
+    >>> pend.rules
+    2
+    >>> x = np.array([1.0, 0.3])
+    >>> A, _ = pend.blend(x)
+    >>> bool(np.isclose((A @ x)[1], -9.81 * np.sin(1.0)))
+    True
+    """
+    if not 0 < angle <= np.pi:
+        raise ValueError(f"angle must be in (0, pi], got {angle}")
+    base = np.array([[[0, 1], [0, 0]], [[0, 0], [-g_over_l, 0]]], float)
+
+    def matrices(z):
+        ones = np.ones_like(z)
+        A = np.einsum("...k,kij->...ij", np.concatenate([ones, z], -1), base)
+        return A, np.broadcast_to([[0.0], [1.0]], z.shape[:-1] + (2, 1))
+
+    return sector_model(
+        premises=lambda x: np.sinc(np.asarray(x)[..., :1] / np.pi),
+        bounds=[[np.sin(angle) / angle, 1.0]],
+        matrices=matrices,
+        region=Region.symmetric([angle, rate]),
+    )

@@ -199,21 +199,17 @@ def sector_model(
 
     Examples
     --------
-    A pendulum θ'' = −(g/l) sin θ as x' = A(z) x with z = sin(θ)/θ:
+    The scalar system x' = −(1 + x²) x as x' = A(z) x with z = x², on
+    |x| <= 2 (a pendulum is :func:`tspaper.ts.examples.simple_pendulum`):
 
     >>> import numpy as np
-    >>> pend = sector_model(
-    ...     premises=lambda x: np.sinc(np.asarray(x)[..., :1] / np.pi),
-    ...     bounds=[[-0.2173, 1.0]],
-    ...     matrices=lambda z: (np.stack([np.stack([0 * z[..., 0], 1 + 0 * z[..., 0]], -1),
-    ...                                   np.stack([-9.81 * z[..., 0], 0 * z[..., 0]], -1)], -2),
-    ...                         np.zeros(z.shape[:-1] + (2, 1)) + [[0.0], [1.0]]))
-    >>> pend.rules
-    2
-    >>> x = np.array([1.0, 0.3])
-    >>> A, _ = pend.blend(x)
-    >>> bool(np.isclose((A @ x)[1], -9.81 * np.sin(1.0)))
-    True
+    >>> cubic = sector_model(
+    ...     premises=lambda x: np.asarray(x)[..., :1] ** 2,
+    ...     bounds=[[0.0, 4.0]],
+    ...     matrices=lambda z: (-(1 + z)[..., None], np.zeros(z.shape[:-1] + (1, 1))),
+    ... )
+    >>> cubic.rules, cubic.A.ravel().tolist()
+    (2, [-1.0, -5.0])
     """
     bounds = np.array(bounds, dtype=float)
     if bounds.ndim != 2 or bounds.shape[1] != 2:
