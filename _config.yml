@@ -74,11 +74,6 @@ sphinx:
       # a signature (dataclass fields, postponed annotations): not linkable.
       # (A YAML list of pairs: nitpick_ignore would need tuples.)
       - [py:class, "NDArray|ArrayLike|Matrices"]
-      # Unqualified references in tspaper/ts/lmi/synthesis.py docstrings
-      # (GainBound, InputBound, the dataclass field model, the private
-      # _Context in a signature); drop these once they are qualified.
-      - [py:class, "GainBound|InputBound|tspaper\\.ts\\.lmi\\.synthesis\\._Context"]
-      - [py:attr, model]
     nb_execution_raise_on_error: true
     nb_merge_streams: true
     numfig: true

@@ -46,6 +46,7 @@ def main(n_arms: int = 1000) -> None:
         f"{'batch':>9s} {'runs/s':>8s} {'vs single':>10s}"
     )
     for name, knob in KNOB.items():
+
         def make():
             return cmp.FAMILIES[name].build(setup, np.array([knob]))
 

@@ -143,7 +143,7 @@ def test_a_stack_runs_each_part_as_if_alone():
 def test_every_family_builds_and_runs_at_two_knob_values(setup):
     for name, fam in cmp.FAMILIES.items():
         knob = np.array(fam.grid[:2])
-        res = cmp._run(setup, {name: knob})[name]
+        res = cmp.run_families(setup, {name: knob})[name]
         assert res.size == 2 and np.all(np.isfinite(res.rmse)), name
 
 
@@ -190,7 +190,7 @@ def test_every_controller_sees_the_same_noise_on_the_same_arm(setup):
     res = twin.split(
         batch.simulate_batch(
             twin,
-            cmp._tile(sample.arms, 2),
+            cmp.tile_arms(sample.arms, 2),
             model=P,
             path=SHORT,
             substeps=setup.substeps(),
@@ -199,13 +199,13 @@ def test_every_controller_sees_the_same_noise_on_the_same_arm(setup):
         )
     )
     np.testing.assert_array_equal(res[0].rmse, res[1].rmse)
-    alone = cmp._run(setup, {"pid+G": 8.0}, sample.arms)["pid+G"]
+    alone = cmp.run_families(setup, {"pid+G": 8.0}, sample.arms)["pid+G"]
     np.testing.assert_array_equal(alone.rmse, res[0].rmse)
     # Without a common period the two copies would see different noise.
     free = twin.split(
         batch.simulate_batch(
             twin,
-            cmp._tile(sample.arms, 2),
+            cmp.tile_arms(sample.arms, 2),
             model=P,
             path=SHORT,
             substeps=setup.substeps(),

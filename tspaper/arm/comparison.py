@@ -47,6 +47,8 @@ __all__ = [
     "pareto_front",
     "FairComparison",
     "fair_comparison",
+    "run_families",
+    "tile_arms",
     "with_tip_payload",
     "ArmSample",
     "sample_arms",
@@ -428,7 +430,7 @@ class Frontier:
         return None if len(ok) == 0 else int(ok[np.argmin(self.error[ok])])
 
 
-def _run(
+def run_families(
     setup: Setup,
     picks: Mapping[str, ArrayLike],
     arms: ArmBatch | None = None,
@@ -452,7 +454,7 @@ def _run(
     if arms is None:
         plants, period = ArmBatch.of(setup.params, setup.friction, size=stack.size), 1
     else:
-        plants, period = _tile(arms, len(parts)), arms.size
+        plants, period = tile_arms(arms, len(parts)), arms.size
     res = simulate_batch(
         stack,
         plants,
@@ -469,7 +471,8 @@ def _run(
     return dict(zip(names, stack.split(res)))
 
 
-def _tile(arms: ArmBatch, times: int) -> ArmBatch:
+def tile_arms(arms: ArmBatch, times: int) -> ArmBatch:
+    """Return ``arms`` repeated ``times`` times, as one batch (one copy per family)."""
 
     def rep(v):
         return np.tile(v, times)
@@ -493,7 +496,7 @@ def frontiers(
     setup = Setup() if setup is None else setup
     names = list(FAMILIES) if families is None else list(families)
     picks = {n: FAMILIES[n].grid for n in names}
-    runs = _run(setup, picks, **options)
+    runs = run_families(setup, picks, **options)
     return {n: Frontier(n, np.asarray(picks[n], float), runs[n]) for n in names}
 
 
@@ -574,7 +577,7 @@ def ref_times(setup: Setup, rate: float = 1000.0) -> NDArray:
 
 def operating_points(setup: Setup, knob: Mapping[str, float], **options) -> dict:
     """Each family at one knob value on the nominal arm (one stacked batch)."""
-    return _run(setup, knob, **options)
+    return run_families(setup, knob, **options)
 
 
 def with_tip_payload(params: RobotParams, mass: float) -> RobotParams:
@@ -710,7 +713,7 @@ _JOBS: list = []
 
 def _condition(i: int) -> dict[str, BatchResult]:
     setup, knob, arms, rate, saturate = _JOBS[i]
-    return _run(
+    return run_families(
         setup,
         knob,
         arms,

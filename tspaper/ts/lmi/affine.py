@@ -53,13 +53,22 @@ class Affine:
 
     @staticmethod
     def lift(x) -> Affine:
+        """Return ``x`` as an :class:`Affine`: itself if it is one, else a constant.
+
+        A number or an array becomes the constant term (at least 2-D) of an
+        expression with no linear part.
+        """
         if isinstance(x, Affine):
             return x
         a = np.atleast_2d(np.asarray(x, float))
         return Affine(a.shape, {}, {None: a})
 
     def _remap(self, shape, rowfun, cmap) -> Affine:
-        """New expression: each triplet (row, col, val) becomes rowfun(row, val) triplets."""
+        """Return the expression of ``shape`` with its triplets and constants mapped.
+
+        ``rowfun(rows, vals)`` returns (new rows, idx, new vals): the new
+        triplets keep the columns ``cols[idx]``. ``cmap`` maps each constant.
+        """
         lin = {}
         for k, (r, c, v) in self.lin.items():
             r2, idx, v2 = rowfun(r, v)
@@ -166,6 +175,7 @@ class Affine:
 
     @property
     def T(self) -> Affine:
+        """The transpose, of shape (q, p)."""
         p, q = self.shape
 
         def rows(r, v):
@@ -221,6 +231,7 @@ class AffineVar(Affine):
 
     @property
     def value(self):
+        """The variable's entries of the solved z, shaped; None before a solve."""
         z = self.ops.z.value
         if z is None:
             return None
@@ -241,6 +252,11 @@ class AffineOps:
 
     # ---- variables
     def variable(self, name, shape, symmetric=False, nonneg=False) -> AffineVar:
+        """Create the decision variable ``name`` as the next slots of z.
+
+        A symmetric variable takes only its upper triangle. Raises
+        RuntimeError once z exists (after the first conversion to cvxpy).
+        """
         if self._z is not None:
             raise RuntimeError("variables must be created before the first conversion")
         return AffineVar(self, name, shape, symmetric, nonneg)
@@ -256,11 +272,13 @@ class AffineOps:
         return ParamRef(name)
 
     def sym(self, name: str, k: int) -> AffineVar:
+        """Create the symmetric k × k slack variable ``name`` and record it."""
         v = self.variable(name, (k, k), symmetric=True)
         self.slack[name] = v
         return v
 
     def full(self, name: str, k: int) -> AffineVar:
+        """Create the k × k slack variable ``name`` (not symmetric) and record it."""
         v = self.variable(name, (k, k))
         self.slack[name] = v
         return v
@@ -268,6 +286,12 @@ class AffineOps:
     # ---- assembling
     @staticmethod
     def bmat(rows) -> Affine:
+        """Assemble a block matrix from a list of rows of blocks.
+
+        Blocks may be expressions or constants. Row heights come from the
+        first column, column widths from the first row; a block of another
+        shape raises ValueError.
+        """
         rows = [[Affine.lift(b) for b in row] for row in rows]
         heights = [row[0].shape[0] for row in rows]
         widths = [b.shape[1] for b in rows[0]]
@@ -295,6 +319,7 @@ class AffineOps:
 
     @staticmethod
     def diag(v: Affine) -> Affine:
+        """Return the diagonal matrix with diagonal ``v``, a (q, 1) column."""
         q = v.shape[0]
 
         def rows(r, vals):
@@ -305,6 +330,7 @@ class AffineOps:
     # ---- conversion to cvxpy
     @property
     def z(self):
+        """The cvxpy variable z holding every decision variable, made on first use."""
         import cvxpy as cp
 
         if self._z is None:
@@ -312,7 +338,7 @@ class AffineOps:
         return self._z
 
     def expr(self, a):
-        """The cvxpy expression of an :class:`Affine` (others are returned as they are)."""
+        """Return the cvxpy expression of an :class:`Affine`; other values unchanged."""
         import cvxpy as cp
 
         if not isinstance(a, Affine):
@@ -340,4 +366,5 @@ class AffineOps:
         return cp.reshape(total, (p, q), order="C")
 
     def nonneg_constraints(self):
+        """Return ``v >= 0`` for each variable ``v`` made with ``nonneg=True``."""
         return [self.expr(v) >= 0 for v in self.variables.values() if v.nonneg]

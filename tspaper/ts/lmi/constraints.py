@@ -47,6 +47,22 @@ class Constraint:
     strict: bool = False
 
     def blocks(self, ctx: Any) -> dict[str, Any]:  # pragma: no cover - interface
+        """Return the constraint's blocks, by name, in the variables of ``ctx``.
+
+        Parameters
+        ----------
+        ctx : object
+            The context of :func:`tspaper.ts.lmi.synthesis.constraint_blocks`:
+            the vertex systems ``A`` and ``B``, the decision variables
+            ``vars`` (:class:`~tspaper.ts.lmi.blocks.Vars`), the backend
+            ``ops``, the ``relaxation``, ``time`` and the sizes ``n`` and ``m``.
+
+        Returns
+        -------
+        dict of str to matrix expression
+            Blocks whose symmetric parts must be negative definite if
+            ``strict`` is True, negative semidefinite otherwise.
+        """
         raise NotImplementedError
 
     def bind(self, values: dict) -> Constraint:
@@ -78,6 +94,12 @@ class DiskPoles(Constraint):
             raise ValueError(f"disk radius must be positive, got {self.radius}")
 
     def blocks(self, ctx):
+        """Return the disk's pair blocks, relaxed, named "disk …".
+
+        The pair blocks [[−ρX, G_ij − cX], [(G_ij − cX)ᵀ, −ρX]], with c the
+        centre, ρ the radius and G_ij = A_i X − B_i M_j on the nominal
+        vertices, relaxed as ``ctx.relaxation``.
+        """
         fam = disk_family(ctx.A, ctx.B, ctx.vars, ctx.ops, self.centre, self.radius)
         return ctx.relax(fam, "disk")
 
@@ -99,6 +121,13 @@ class ConicSector(Constraint):
             raise ValueError("the sector half-angle must lie in (0, pi/2)")
 
     def blocks(self, ctx):
+        """Return the sector's pair blocks, relaxed, named "cone …".
+
+        With θ the angle and G_ij = A_i X − B_i M_j, the pair blocks
+        [[sin θ (G_ij + G_ijᵀ), cos θ (G_ij − G_ijᵀ)], [cos θ (G_ijᵀ − G_ij),
+        sin θ (G_ij + G_ijᵀ)]], relaxed as ``ctx.relaxation``. Raises
+        ValueError in discrete time.
+        """
         if ctx.time != "continuous":
             raise ValueError("ConicSector is a continuous-time pole region")
         fam = cone_family(ctx.A, ctx.B, ctx.vars, ctx.ops, self.angle)
@@ -173,6 +202,14 @@ class InputBound(Constraint):
         return value if self.scale is None else ctx.scaled(value, self.scale)
 
     def blocks(self, ctx):
+        """Return the input-bound blocks −[[X, M_iᵀ], [M_i, μ² I]], one per rule.
+
+        Named "input rule i". With a vector μ, one block per input row k and
+        rule, −[[X, M_iᵀ e_k], [e_kᵀ M_i, μ_k²]] ("input k rule i"); with
+        ``weights`` (μ a variable), the same with w_k² μ². With ``scale``,
+        μ² is multiplied by θ. Given ``x0``, the containment blocks of
+        :class:`ContainsPoints` ("contains k") come first.
+        """
         X, ops = ctx.vars.X, ctx.ops
         if self.scale is not None and self.mu is None:
             raise ValueError("InputBound: a scale parameter needs a given mu")
@@ -224,6 +261,7 @@ class GainBound(Constraint):
     mu: float
 
     def blocks(self, ctx):
+        """Return I − X ("X >= I") and −[[X, M_iᵀ], [M_i, μ² I]] ("gain rule i")."""
         X, ops = ctx.vars.X, ctx.ops
         out = {"X >= I": np.eye(ctx.n) - X}
         mu2 = float(self.mu) ** 2
@@ -242,6 +280,7 @@ class OutputBound(Constraint):
     mu: float
 
     def blocks(self, ctx):
+        """Return the one block −[[X, X Cᵀ], [C X, μ² I]], named "output"."""
         C = np.atleast_2d(np.asarray(self.C, float))
         if C.shape[1] != ctx.n:
             raise ValueError(f"C must have {ctx.n} columns")
@@ -261,6 +300,7 @@ class ContainsPoints(Constraint):
     points: Any
 
     def blocks(self, ctx):
+        """Return −[[1, x0ᵀ], [x0, X]] for each point x0, named "contains k"."""
         return _containment(ctx, self.points)
 
 
@@ -271,6 +311,7 @@ class ContainsBox(Constraint):
     box: Region
 
     def blocks(self, ctx):
+        """Return −[[1, x0ᵀ], [x0, X]] for each box corner x0, named "contains k"."""
         return _containment(ctx, self.box.corners())
 
 
@@ -296,6 +337,7 @@ class InsideBox(Constraint):
         return lim
 
     def blocks(self, ctx):
+        """Return X_kk − l_k² (1 × 1) for each finite limit l_k, named "inside xk"."""
         lim = self._limits(ctx.n)
         X = ctx.vars.X
         return {

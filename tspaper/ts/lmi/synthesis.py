@@ -5,7 +5,7 @@ rate and any user parameters as DPP parameters), :func:`design_pdc`,
 :func:`try_design`, :func:`max_decay_rate`, the result :class:`PDCDesign`
 and the three outcomes: a certified design, :class:`InfeasibleLMI` and
 :class:`LMINumericalError`. The blocks are in :mod:`.blocks`, the
-relaxations in :mod:`.relaxations`, the checks in :mod:`.verify`.
+relaxations in :mod:`.relaxations`, the checks in :mod:`tspaper.ts.lmi.verify`.
 
 For the closed loop x' = Σ_i Σ_j h_i h_j (A_i − B_i F_j + ΔA) x and
 V = xᵀ X⁻¹ x, the decay-rate condition V̇ <= −2αV is a double sum of the
@@ -101,7 +101,9 @@ class InfeasibleLMI(RuntimeError):
 
 
 class LMINumericalError(RuntimeError):
-    """The solver failed, or returned a point that fails the re-check, and
+    """The solver found no certified point, and infeasibility is not proven.
+
+    The solver failed, or returned a point that fails the re-check, and
     infeasibility could not be proven either. Never read it as "infeasible".
 
     Attributes
@@ -221,6 +223,7 @@ class PDCDesign:
 
     @property
     def rules(self) -> int:
+        """Number of rules r (of gains F_i)."""
         return len(self.F)
 
     @property
@@ -240,12 +243,17 @@ class PDCDesign:
 
     @property
     def input_bound(self) -> float | None:
-        """The μ of an :class:`InputBound` with μ as a variable, if any."""
+        """The μ of an input bound with μ as a variable, if any.
+
+        That of an :class:`~tspaper.ts.lmi.constraints.InputBound` with
+        ``mu=None`` (μ² a decision variable); None without one.
+        """
         mu2 = self.slack.get("mu2")
         return None if mu2 is None else float(np.sqrt(max(float(mu2), 0.0)))
 
     @property
     def vertices(self) -> list[tuple[NDArray, NDArray]]:
+        """The vertex systems as a list of pairs (A_i, B_i)."""
         return list(zip(self.A, self.B))
 
     def gain(self, x: ArrayLike) -> NDArray:
@@ -255,12 +263,12 @@ class PDCDesign:
         return np.tensordot(self.model.memberships(x), self.F, axes=(-1, 0))
 
     def control(self, x: ArrayLike) -> NDArray:
-        """U = −Σ h_i(x) F_i x, with the memberships of :attr:`model`."""
+        """U = −Σ h_i(x) F_i x, with the memberships of ``model``."""
         x = np.asarray(x, float)
         return -np.einsum("...ij,...j->...i", self.gain(x), x)
 
     def control_law(self, memberships):
-        """The PDC law x -> −Σ h_i(x) F_i x for memberships given as a callable."""
+        """Return the PDC law x -> −Σ h_i(x) F_i x for a callable of memberships."""
 
         def law(x):
             x = np.asarray(x, float)
@@ -280,6 +288,7 @@ class Outcome:
 
     @property
     def certified(self) -> bool:
+        """True when the status is "certified" (then ``design`` is set)."""
         return self.status == "certified"
 
 
@@ -391,8 +400,28 @@ class _Context:
         return self.scalars[name]
 
 
-def constraint_blocks(ctx: _Context, uncertainty, constraints) -> tuple[dict, dict]:
-    """(strict, bounds): every block that must be ≺ 0, and every one that must be ⪯ 0."""
+def constraint_blocks(ctx: object, uncertainty, constraints) -> tuple[dict, dict]:
+    """(strict, bounds): every block that must be ≺ 0, and every one that must be ⪯ 0.
+
+    Parameters
+    ----------
+    ctx : object
+        The module's private context, as :class:`PDCProblem`, the
+        diagnostics and the re-checks build it: the vertex systems ``A``
+        and ``B``, the decision variables ``vars``
+        (:class:`~tspaper.ts.lmi.blocks.Vars`), the backend ``ops``, the
+        ``relaxation``, ``time`` and the sizes ``n`` and ``m``.
+    uncertainty : NormBounded or None
+        Norm-bounded uncertainty of the decay-rate blocks.
+    constraints : sequence of Constraint
+        Their blocks go to ``strict`` or ``bounds`` by their ``strict`` flag.
+
+    Returns
+    -------
+    strict, bounds : dict
+        Blocks by name: the relaxed decay-rate blocks and those of the
+        strict constraints, and those of the other constraints.
+    """
     fam = lyapunov_family(ctx.A, ctx.B, ctx.vars, ctx.ops, uncertainty, ctx.time)
     strict = ctx.relax(fam, "")
     bounds = {}
@@ -452,8 +481,8 @@ class PDCProblem:
         :meth:`solve` override them).
 
     A relaxation of :data:`tspaper.ts.lmi.relaxations.PRODUCT_RELAXATIONS`
-    needs a :class:`SectorModel`, whose memberships are products of
-    per-premise grades in the rule order it assumes.
+    needs a :class:`~tspaper.ts.sector.SectorModel`, whose memberships are
+    products of per-premise grades in the rule order it assumes.
     """
 
     def __init__(
@@ -864,7 +893,8 @@ def design_pdc(system, alpha: float = 0.0, **kwargs) -> PDCDesign:
     **kwargs
         Options of :class:`PDCProblem` (``uncertainty``, ``relaxation``,
         ``multiplier``, ``constraints``, ``objective``, ``time``, ``solver``),
-        ``gain_bound`` (a shortcut for :class:`GainBound`), ``diagnose``, and
+        ``gain_bound`` (a shortcut for
+        :class:`~tspaper.ts.lmi.constraints.GainBound`), ``diagnose``, and
         options for the solver.
 
     Returns
