@@ -82,7 +82,7 @@ TORQUE_MARGIN = 1.5
 #: angles weigh more than the rates, since the domain of attraction in q is compared.
 REGULATOR_SHAPE = (1.5, 1.5, 1.0, 1.0)
 #: Relaxation of the regulator's double sums: one block per premise-wise pair type
-#: (:func:`tspaper.ts.lmi.relaxations.tensor`), 81 blocks per family instead of
+#: (the ``"tensor"`` relaxation of :mod:`tspaper.ts.lmi.relaxations`), 81 blocks per family instead of
 #: the 136 of "wtg", each an average of "wtg" blocks, so never more conservative.
 REGULATOR_RELAXATION = "tensor"
 #: The relaxation of the tracking gains (:func:`path_design`).
@@ -136,7 +136,7 @@ class RegulatorDesign:
         where the torque bound holds.
     sampled : PhaseOne or None
         The certificate of the loop sampled at ``sample_period``
-        (:func:`tspaper.ts.lmi.sampled_certificate`) at :attr:`alpha`, if
+        (:func:`tspaper.ts.lmi.verify.sampled_certificate`) at :attr:`alpha`, if
         the design carries one.
     sampled_alpha : float or None
         The decay rate that certificate is for.
@@ -164,7 +164,7 @@ class RegulatorDesign:
 
         With a sampled-loop certificate, its rate: the continuous-time
         certificate holds at ``pdc.alpha`` >= this rate, hence at this rate
-        too, and so does the loop sampled at :attr:`sample_period`.
+        too, and so does the loop sampled at ``sample_period``.
         """
         return self.pdc.alpha if self.sampled_alpha is None else self.sampled_alpha
 
@@ -269,7 +269,7 @@ def sampled_rate(
 ) -> RegulatorDesign:
     """Certify the sampled loop at the largest rate of ``grid`` where it holds.
 
-    Tries :func:`tspaper.ts.lmi.sampled_certificate` (the discrete-time PDC
+    Tries :func:`tspaper.ts.lmi.verify.sampled_certificate` (the discrete-time PDC
     conditions on the zero-order-hold vertices at ``design.sample_period``,
     X and the gains fixed) at each rate of ``grid`` no larger than the
     continuous-time rate, from the largest down, and stops at the first
@@ -685,7 +685,7 @@ def tradeoff_curves(
     """Guaranteed angles against the torque limits, and the least torque scale against α.
 
     Each curve is one problem compiled once: the first has the torque scale
-    as a DPP parameter (:func:`_tradeoff_problem`, solved at
+    as a DPP parameter (``_tradeoff_problem``, solved at
     REGULATOR_ALPHA), the second the decay rate (the least-input-bound
     problem).
 

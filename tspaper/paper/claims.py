@@ -314,7 +314,7 @@ def theorem1(params=PAPER_PARAMS) -> Evidence:
     """Solve Theorem 1 at α = 0 on the article's 8-rule model.
 
     ``data["sweep"]`` maps each of :data:`THEOREM1_RUNS` to the outcome of
-    :func:`tspaper.ts.lmi.try_design` (with the phase-one diagnosis);
+    :func:`tspaper.ts.lmi.synthesis.try_design` (with the phase-one diagnosis);
     ``data["models"]`` holds the model in both uncertainty forms.
     """
     from ..ts import lmi
