@@ -418,10 +418,14 @@ def figures(params=PAPER_PARAMS, runs=None) -> Evidence:
     ``runs`` (default: those of :func:`table4`). A figure's verdict follows
     the item it depends on.
     """
+    import matplotlib.pyplot as plt
+
     from ..arm.plotting import paper_figures
 
     runs = table4(params).data["runs"] if runs is None else runs
     figs = paper_figures(runs, params, paper.TABLE4)
+    for fig in figs.values():
+        plt.close(fig)  # kept for saving and glue, not shown where computed
     return Evidence(
         {f: f"reproduced twin in {chapter}" for f, chapter in _FIGURES.items()},
         data={"figures": figs},
