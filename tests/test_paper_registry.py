@@ -35,10 +35,11 @@ def test_each_function_lists_the_claims_it_is_registered_for():
         )
 
 
-def test_registering_a_claim_twice_is_refused():
+def test_registering_a_claim_twice_is_refused_and_registers_nothing():
     with pytest.raises(ValueError, match="table1"):
-        claims.claim("table1")(lambda params: None)
+        claims.claim("new_item", "table1")(lambda params: None)
     assert claims.REGISTRY["table1"] is claims.table1
+    assert "new_item" not in claims.REGISTRY
 
 
 @pytest.mark.parametrize("func", claims.claim_functions(), ids=lambda f: f.__name__)

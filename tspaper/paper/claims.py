@@ -150,7 +150,7 @@ def claim(*ids: str):
                 raise ValueError(
                     f"claim {i!r} is already computed by {REGISTRY[i].__name__}"
                 )
-            REGISTRY[i] = func
+        REGISTRY.update(dict.fromkeys(ids, func))
         func.claim_ids = ids
         return func
 
