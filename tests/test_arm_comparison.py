@@ -187,29 +187,23 @@ def test_every_controller_sees_the_same_noise_on_the_same_arm(setup):
         return cmp.FAMILIES["pid+G"].build(setup, np.array([8.0]))
 
     twin = cmp.Stack([(build(), 3), (build(), 3)])
-    res = twin.split(
-        batch.simulate_batch(
+
+    def run_twin(**noise_options):
+        out = batch.simulate_batch(
             twin,
             cmp.tile_arms(sample.arms, 2),
             model=P,
             path=SHORT,
             substeps=setup.substeps(),
             noise=setup.noise,
-            noise_period=3,
+            **noise_options,
         )
-    )
+        return twin.split(out)
+
+    res = run_twin(noise_period=3)
     np.testing.assert_array_equal(res[0].rmse, res[1].rmse)
     alone = cmp.run_families(setup, {"pid+G": 8.0}, sample.arms)["pid+G"]
     np.testing.assert_array_equal(alone.rmse, res[0].rmse)
     # Without a common period the two copies would see different noise.
-    free = twin.split(
-        batch.simulate_batch(
-            twin,
-            cmp.tile_arms(sample.arms, 2),
-            model=P,
-            path=SHORT,
-            substeps=setup.substeps(),
-            noise=setup.noise,
-        )
-    )
+    free = run_twin()
     assert not np.array_equal(free[0].rmse, free[1].rmse)

@@ -191,6 +191,36 @@ class RegulatorDesign:
         )
 
 
+def _regulator_lmis(
+    model,
+    region: Region,
+    mu,
+    *,
+    relaxation: str = REGULATOR_RELAXATION,
+    disk=POLE_DISK,
+    scale: str | None = None,
+) -> PDCProblem:
+    """Return the regulator's LMIs on ``model``: pole disk, torque bound, box.
+
+    The torque bound |v_k| <= mu_k holds on the guaranteed ellipsoid (with
+    the DPP parameter ``scale``, if given), the ellipsoid lies inside
+    ``region``, and the objective is the largest ellipsoid of shape
+    :data:`REGULATOR_SHAPE`.
+    """
+    return PDCProblem(
+        model,
+        relaxation=relaxation,
+        constraints=[
+            DiskPoles(*disk),
+            InputBound(mu=mu, scale=scale),
+            InsideBox(region),
+        ],
+        objective="ellipsoid",
+        shape=REGULATOR_SHAPE,
+        solver_options=REGULATOR_SOLVER_OPTIONS,
+    )
+
+
 def regulator_problem(
     params=PAPER_PARAMS,
     set_point: ArrayLike | None = None,
@@ -224,15 +254,7 @@ def regulator_problem(
     mu = limit - np.abs(offset)
     if np.any(mu <= 0):
         raise ValueError("the torque limits cannot hold the arm at this set point")
-    cons = [DiskPoles(*disk), InputBound(mu=mu), InsideBox(region)]
-    prob = PDCProblem(
-        model,
-        relaxation=relaxation,
-        constraints=cons,
-        objective="ellipsoid",
-        shape=REGULATOR_SHAPE,
-        solver_options=REGULATOR_SOLVER_OPTIONS,
-    )
+    prob = _regulator_lmis(model, region, mu, relaxation=relaxation, disk=disk)
     return prob, offset, limit
 
 
@@ -539,8 +561,6 @@ def compare_model_forms(params=PAPER_PARAMS, alpha: float = REGULATOR_ALPHA):
 
     import pandas as pd
 
-    from ..ts.lmi import InsideBox as Box
-
     limit = torque_limits(params)
     forms = {
         "(a) trapezoid, gravity as uncertainty": (
@@ -554,16 +574,8 @@ def compare_model_forms(params=PAPER_PARAMS, alpha: float = REGULATOR_ALPHA):
     }
     rows = {}
     for name, (model, region) in forms.items():
-        cons = [DiskPoles(*POLE_DISK), InputBound(mu=limit), Box(region)]
         t0 = time.perf_counter()
-        prob = PDCProblem(
-            model,
-            relaxation=REGULATOR_RELAXATION,
-            constraints=cons,
-            objective="ellipsoid",
-            shape=REGULATOR_SHAPE,
-            solver_options=REGULATOR_SOLVER_OPTIONS,
-        )
+        prob = _regulator_lmis(model, region, limit)
         out = prob.try_solve(alpha)
         elapsed = time.perf_counter() - t0
         ext = (
@@ -664,18 +676,8 @@ def _tradeoff_problem(params=PAPER_PARAMS) -> PDCProblem:
     of ``regulator_problem(params, torque_scale=s)``.
     """
     model = gravity_model(params, REGULATOR_REGION)
-    cons = [
-        DiskPoles(*POLE_DISK),
-        InputBound(mu=torque_limits(params), scale="torque_scale2"),
-        InsideBox(REGULATOR_REGION),
-    ]
-    return PDCProblem(
-        model,
-        relaxation=REGULATOR_RELAXATION,
-        constraints=cons,
-        objective="ellipsoid",
-        shape=REGULATOR_SHAPE,
-        solver_options=REGULATOR_SOLVER_OPTIONS,
+    return _regulator_lmis(
+        model, REGULATOR_REGION, torque_limits(params), scale="torque_scale2"
     )
 
 
