@@ -14,6 +14,7 @@ import inspect
 import warnings
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from functools import lru_cache
 from importlib import resources
 
 import numpy as np
@@ -162,14 +163,19 @@ def claim_functions() -> list[Callable[..., Evidence]]:
     return list(dict.fromkeys(REGISTRY.values()))
 
 
+@lru_cache(maxsize=4)
 def _premise_bounds(params):
+    """Return the premise bounds on the paper's region, computed once per arm."""
     from ..arm import premises
 
-    return premises.premise_bounds(params, premises.PAPER_REGION)
+    bounds = premises.premise_bounds(params, premises.PAPER_REGION)
+    bounds.setflags(write=False)  # shared by every claim that reads it
+    return bounds
 
 
+@lru_cache(maxsize=4)
 def _paper_models(params) -> dict:
-    """Return the article's 8-rule model with both uncertainty forms."""
+    """Return the article's 8-rule model with both uncertainty forms (once per arm)."""
     from ..arm.premises import PAPER_REGION
     from . import audit
 
