@@ -1,5 +1,10 @@
 """Build the book once per test session (forced execution, warnings as errors).
 
+``python -m tests.book_build DIR`` builds it outside pytest, into DIR, and
+stores the log and the return code there; with ``TSPAPER_BOOK_BUILD=DIR``
+the tests read that build instead of building again (CI builds once, first,
+so that the disk cache of results it fills serves the tests that follow).
+
 With TSPAPER_MATHJAX_DIR set, the book's own extension (book/_ext/
 tspaper_mathjax.py) serves that MathJax from the build, as the browser
 tests need on a machine without the CDN.
@@ -7,6 +12,8 @@ tests need on a machine without the CDN.
 
 from __future__ import annotations
 
+import json
+import os
 import shutil
 import subprocess
 import sys
@@ -64,3 +71,26 @@ def build(tmp: Path) -> Build:
     ]
     proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
     return Build(proc.returncode, proc.stdout + proc.stderr, out / "_build" / "html")
+
+
+def stored(path: Path) -> Build:
+    """Read a build made by ``python -m tests.book_build DIR``."""
+    meta = json.loads((path / "build.json").read_text())
+    return Build(meta["returncode"], (path / "build.log").read_text(), Path(meta["html"]))
+
+
+def build_or_read(tmp: Path) -> Build:
+    """The build named by ``$TSPAPER_BOOK_BUILD``, or a new one in ``tmp``."""
+    given = os.environ.get("TSPAPER_BOOK_BUILD")
+    return stored(Path(given)) if given else build(tmp)
+
+
+if __name__ == "__main__":
+    target = Path(sys.argv[1]).resolve()
+    target.mkdir(parents=True, exist_ok=True)
+    result = build(target)
+    (target / "build.log").write_text(result.log)
+    (target / "build.json").write_text(
+        json.dumps({"returncode": result.returncode, "html": str(result.html)})
+    )
+    print(f"book built into {result.html} (return code {result.returncode})")

@@ -23,6 +23,6 @@ def rng():
 
 @pytest.fixture(scope="session")
 def built_book(tmp_path_factory):
-    from .book_build import build
+    from .book_build import build_or_read
 
-    return build(tmp_path_factory.mktemp("book"))
+    return build_or_read(tmp_path_factory.mktemp("book"))

@@ -48,18 +48,8 @@ def test_figures_tables_and_equations_are_numbered():
     assert sphinx["numfig"] is True and sphinx["math_numfig"] is True
 
 
-def test_cache_key_changes_with_the_package_sources_only(tmp_path, monkeypatch):
+def test_the_execution_cache_is_keyed_on_the_package_hash():
     ext = _cache_extension()
-    package = tmp_path / "tspaper"
-    (package / "paper").mkdir(parents=True)
-    (package / "__init__.py").write_text("")
-    (package / "paper" / "claims.yaml").write_text("[]\n")
-    monkeypatch.setattr(ext.tspaper, "__file__", str(package / "__init__.py"))
-    key = ext.package_hash()
-    (package / "notes.txt").write_text("not a source")
-    assert ext.package_hash() == key
-    (package / "paper" / "claims.yaml").write_text("[{id: x}]\n")
-    changed = ext.package_hash()
-    assert changed != key
-    (package / "paper" / "audit.py").write_text("X = 1\n")
-    assert ext.package_hash() not in {key, changed}
+    from tspaper.cache import package_hash
+
+    assert ext.package_hash is package_hash

@@ -129,17 +129,33 @@ def test_key_results_match_the_stored_expected_values(computed):
     assert not problems, "\n".join(problems)
 
 
-def test_reproduce_command_writes_results_and_figures(tmp_path):
-    from tspaper.__main__ import main
-
-    assert main(["reproduce", "--out", str(tmp_path)]) == 0
-    results = json.loads((tmp_path / "results.json").read_text())
+def _check_results(path, arms):
+    results = json.loads((path / "results.json").read_text())
     assert len(results["claims"]) == len(claims.load_registry())
-    assert all((tmp_path / f).stat().st_size > 10_000 for f in results["figures"])
+    assert all((path / f).stat().st_size > 10_000 for f in results["figures"])
     fair, mc = results["fair_comparison"], results["monte_carlo"]
     assert set(fair["families"]) == set(mc["1 kHz, saturated"])
     assert all(
         len(f["frontier"]["knob"]) == len(f["frontier"]["tracking_error"])
         for f in fair["families"].values()
     )
-    assert {s["runs"] for per in mc.values() for s in per.values()} == {1000}
+    assert {s["runs"] for per in mc.values() for s in per.values()} == {arms}
+    assert results["monte_carlo_arms"] == arms
+    return results
+
+
+def test_reproduce_command_writes_results_and_figures(tmp_path):
+    """The book's sample, read from the cache the book build filled (if any)."""
+    from tspaper.__main__ import main
+
+    assert main(["reproduce", "--out", str(tmp_path)]) == 0
+    _check_results(tmp_path, 1000)
+
+
+def test_reproduce_fresh_computes_everything_again_on_a_reduced_sample(tmp_path):
+    from tspaper.__main__ import main
+
+    assert main(["reproduce", "--fresh", "--arms", "50", "--out", str(tmp_path)]) == 0
+    fresh = _check_results(tmp_path, 50)
+    verdicts = {r.id: r.verdict for r in claims.scorecard(claims.compute())}
+    assert {c["id"]: c["verdict"] for c in fresh["claims"]} == verdicts

@@ -72,14 +72,24 @@ def test_compute_refuses_a_function_that_leaves_out_one_of_its_claims(monkeypatc
         claims.compute()
 
 
-def test_compute_passes_earlier_data_to_later_functions(monkeypatch):
-    def first(params):
-        return claims.Evidence({"a": 1.0}, data={"runs": "shared"})
+def test_compute_reads_a_claim_the_chapter_computed_instead_of_recomputing(
+    tmp_path, monkeypatch
+):
+    monkeypatch.setenv("TSPAPER_CACHE_DIR", str(tmp_path))
+    calls = []
 
-    def second(params, runs=None):
-        return claims.Evidence({"b": runs})
+    @claims.claim("cache_probe")
+    def probe(params=None, runs=None):
+        calls.append(runs)
+        return claims.Evidence({"cache_probe": 1.0})
 
-    first.claim_ids, second.claim_ids = ("a",), ("b",)
-    monkeypatch.setattr(claims, "REGISTRY", {"a": first, "b": second})
-    computed = claims.compute()
-    assert computed["b"] == "shared" and set(computed.evidence) == {"first", "second"}
+    try:
+        monkeypatch.setattr(claims, "REGISTRY", {"cache_probe": probe})
+        probe("arm")  # the chapter's call, parameters alone: fills the entry
+        computed = claims.compute("arm")
+        assert calls == [None] and computed["cache_probe"] == 1.0
+        probe("arm", runs="given")  # inputs given: computed with them
+        assert calls == [None, "given"]
+    finally:
+        monkeypatch.undo()
+        claims.REGISTRY.pop("cache_probe", None)

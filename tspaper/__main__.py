@@ -55,14 +55,21 @@ class _Progress:
         )
 
 
-def reproduce(out: Path) -> dict:
+def reproduce(out: Path, *, fresh: bool = False, arms: int = 1000) -> dict:
     """Recompute every scorecard item and write the results and figures to ``out``.
+
+    Results the book (or an earlier run) computed from the same sources are
+    read from the disk cache (:mod:`tspaper.cache`) unless ``fresh``.
 
     Parameters
     ----------
     out : Path
         Output directory (created if missing); receives ``results.json`` and
         the figures.
+    fresh : bool
+        Ignore the cache: compute everything afresh and write nothing to it.
+    arms : int
+        Size of the Monte Carlo sample (the book's is 1000).
 
     Returns
     -------
@@ -78,12 +85,17 @@ def reproduce(out: Path) -> dict:
     from .arm.params import PAPER_PARAMS
     from .paper import claims
 
+    from .cache import disabled
+
     out.mkdir(parents=True, exist_ok=True)
     progress = _Progress(len(claims.claim_functions()) + 1)
-    computed = claims.compute(PAPER_PARAMS, progress)
-    progress("Monte Carlo")
-    setup = comparison.Setup(PAPER_PARAMS)
-    mc = comparison.monte_carlo(setup, computed.fair.knob, comparison.sample_arms())
+    with disabled() if fresh else _no_context():
+        computed = claims.compute(PAPER_PARAMS, progress)
+        progress(f"Monte Carlo, {arms} arms")
+        setup = comparison.Setup(PAPER_PARAMS)
+        mc = comparison.monte_carlo(
+            setup, computed.fair.knob, comparison.sample_arms(arms)
+        )
     files = []
     for name, fig in computed.figures.items():
         path = out / f"{name}.png"
@@ -98,6 +110,7 @@ def reproduce(out: Path) -> dict:
         "details": _jsonable(computed.details),
         "figures": files,
         "fair_comparison": _jsonable(comparison.fair_summary(computed.fair)),
+        "monte_carlo_arms": arms,
         "monte_carlo": _jsonable(comparison.monte_carlo_summary(mc)),
     }
     (out / "results.json").write_text(json.dumps(results, indent=2))
@@ -110,6 +123,12 @@ def reproduce(out: Path) -> dict:
         print(f"  {r.verdict:28s} {r.item}")
     print(f"wrote {out / 'results.json'} and {len(files)} figures")
     return results
+
+
+def _no_context():
+    import contextlib
+
+    return contextlib.nullcontext()
 
 
 def main(argv=None) -> int:
@@ -131,9 +150,22 @@ def main(argv=None) -> int:
         "reproduce", help="recompute every table and figure of the scorecard"
     )
     rep.add_argument("--out", type=Path, required=True, help="output directory")
+    rep.add_argument(
+        "--fresh",
+        action="store_true",
+        help="ignore the cache of results computed from the same sources",
+    )
+    rep.add_argument(
+        "--arms",
+        type=int,
+        default=1000,
+        help="arms in the Monte Carlo sample (default 1000, as in the book)",
+    )
     args = parser.parse_args(argv)
     if args.command == "reproduce":
-        reproduce(args.out)
+        if args.arms < 1:
+            parser.error("--arms must be at least 1")
+        reproduce(args.out, fresh=args.fresh, arms=args.arms)
     return 0
 
 

@@ -13,12 +13,13 @@ in one batch (:class:`Stack`).
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from functools import cached_property, lru_cache
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..cache import cached
 from ..ts.region import Region
 from . import designs
 from .batch import ArmBatch, BatchResult, simulate_batch
@@ -119,6 +120,15 @@ class Setup:
     noise: SensorNoise | None = SENSOR_NOISE
     friction: Stribeck = DEFAULT_FRICTION
     plant_step: float = PLANT_STEP
+
+    def __getstate__(self) -> dict:
+        # The fields only: the designs cached on the instance are rebuilt on
+        # demand, and the disk cache keys a Setup by what it states.
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+    def __setstate__(self, state: dict) -> None:
+        for name, value in state.items():
+            object.__setattr__(self, name, value)
 
     @cached_property
     def new(self):
@@ -545,11 +555,13 @@ class FairComparison:
         return self.error(family) / self.error(REFERENCE_FAMILY)
 
 
+@cached
 def fair_comparison(setup: Setup | None = None, **options) -> FairComparison:
     """Frontiers of every family, and their operating points within the T-S design's effort.
 
     A family whose every swept point costs more than the budget operates at
-    its cheapest point (and is marked so by ``cost > level``).
+    its cheapest point (and is marked so by ``cost > level``). Computed once
+    per source version and setup (:func:`tspaper.cache.cached`).
     """
     setup = Setup() if setup is None else setup
     fronts = frontiers(setup, keep=True, **options)
@@ -673,6 +685,7 @@ def sample_arms(
     return ArmSample(ArmBatch.of(ps, fs), draws, ranges, seed)
 
 
+@cached
 def monte_carlo(
     setup: Setup,
     knob: Mapping[str, float],
@@ -685,7 +698,8 @@ def monte_carlo(
     Returns ``{condition: {family: BatchResult}}``; the same arms and the
     same noise in every run. The conditions run in ``processes`` forked
     worker processes (serially when 1, or where ``fork`` is not available);
-    the results do not depend on it.
+    the results do not depend on it. Computed once per source version and
+    arguments (:func:`tspaper.cache.cached`).
     """
     import multiprocessing as mp
 

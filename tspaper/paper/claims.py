@@ -10,7 +10,7 @@ verdicts.
 
 from __future__ import annotations
 
-import inspect
+import functools
 import warnings
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -19,6 +19,7 @@ from importlib import resources
 
 import numpy as np
 
+from .. import cache
 from ..arm.params import PAPER_PARAMS
 from . import printed as paper
 
@@ -135,9 +136,11 @@ def claim(*ids: str):
 
     The function takes the arm's parameters and returns an
     :class:`Evidence` with a value for each id. Its other keyword
-    arguments are optional inputs that an earlier claim computes (their
-    names match that claim's ``data``); :func:`compute` passes them on so
-    that every design and simulation runs once.
+    arguments are optional inputs (a design, runs) that the chapter may
+    pass in. Called with the parameters alone, the result is computed once
+    per source version and read back from the disk cache
+    (:func:`tspaper.cache.cached`): the chapter that shows a claim fills
+    the entry, and the scorecard and ``python -m tspaper reproduce`` read it.
 
     Raises
     ------
@@ -151,9 +154,18 @@ def claim(*ids: str):
                 raise ValueError(
                     f"claim {i!r} is already computed by {REGISTRY[i].__name__}"
                 )
-        REGISTRY.update(dict.fromkeys(ids, func))
-        func.claim_ids = ids
-        return func
+        once = cache.cached(func)
+
+        @functools.wraps(func)
+        def entry(params=PAPER_PARAMS, **inputs):
+            if all(v is None for v in inputs.values()):
+                return once(params)
+            return func(params, **inputs)
+
+        entry.claim_ids = ids
+        entry.uncached = func
+        REGISTRY.update(dict.fromkeys(ids, entry))
+        return entry
 
     return register
 
@@ -553,6 +565,9 @@ def compute(
 ) -> Computed:
     """Run every registered claim function and collect our value of each claim.
 
+    Each function is called with ``params`` alone, so that a result the
+    chapters computed is read from the disk cache (:mod:`tspaper.cache`);
+    inside :func:`tspaper.cache.disabled` everything is computed afresh.
     ``progress`` is called with each function's name before it runs.
     Clarabel's "Solution may be inaccurate" warnings are silenced inside
     this call only: every design is re-checked in numpy anyway.
@@ -563,13 +578,12 @@ def compute(
         If a function leaves out one of its claims, or returns another's.
     """
     step = progress or (lambda _label: None)
-    values, details, evidence, shared = {}, {}, {}, {}
+    values, details, evidence = {}, {}, {}
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message="Solution may be inaccurate")
         for func in claim_functions():
             step(func.__name__)
-            wanted = inspect.signature(func).parameters
-            result = func(params, **{k: v for k, v in shared.items() if k in wanted})
+            result = func(params)
             if set(result.values) != set(func.claim_ids):
                 raise ValueError(
                     f"{func.__name__} returned {sorted(result.values)}, "
@@ -577,7 +591,6 @@ def compute(
                 )
             values.update(result.values)
             details.update(result.details)
-            shared.update(result.data)
             evidence[func.__name__] = result
     return Computed(values, details, evidence)
 

@@ -99,6 +99,9 @@ class InfeasibleLMI(RuntimeError):
             f"{worst:.3g}). Hint: {hint}"
         )
 
+    def __reduce__(self):
+        return type(self), (self.status, self.violated, self.worst, self.hint)
+
 
 class LMINumericalError(RuntimeError):
     """The solver found no certified point, and infeasibility is not proven.
@@ -121,6 +124,9 @@ class LMINumericalError(RuntimeError):
             "another solver, rescale the model, or relax the constraints."
         )
 
+    def __reduce__(self):
+        return type(self), (self.status, self.reason, self.worst)
+
 
 class DecayRateUnbounded(RuntimeError):
     """The LMIs hold at the largest decay rate tried: no finite maximum was found.
@@ -140,6 +146,9 @@ class DecayRateUnbounded(RuntimeError):
             "the gains or the input (GainBound, InputBound) or the poles "
             "(DiskPoles) to make the maximum finite."
         )
+
+    def __reduce__(self):
+        return type(self), (self.alpha_max, self.design)
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,173 @@
+"""Expensive results computed once per source version and kept on disk.
+
+:func:`cached` wraps a function so that its result is stored under a key
+made of the function's name and its arguments (hashed by
+:func:`joblib.hash`), in a folder named after :func:`package_hash`, the
+hash of every source file of :mod:`tspaper`. The chapters, the scorecard,
+``python -m tspaper reproduce`` and the tests call the same functions, so
+they read the same entries; a change to any source file gives a new folder
+and everything is computed again.
+
+The folder is ``$TSPAPER_CACHE_DIR`` if set, else ``_build/tspaper-cache``
+of the source checkout (next to the book's ``_build/html``), else
+``~/.cache/tspaper``. ``TSPAPER_CACHE=off`` (or :func:`disabled`) turns the
+cache off: every call computes afresh and nothing is written.
+
+Values are stored with cloudpickle, which also stores the closures of the
+T-S models (their premise functions).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import functools
+import hashlib
+import os
+import tempfile
+import warnings
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any, TypeVar
+
+__all__ = ["cached", "cache_dir", "package_hash", "disabled", "clear", "CacheWarning"]
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+_SOURCE_SUFFIXES = {".py", ".yaml", ".json"}
+_state = {"off": False}
+
+
+class CacheWarning(UserWarning):
+    """A result could not be stored or read back; it was computed afresh."""
+
+
+@functools.lru_cache(maxsize=8)
+def _hash_of(root: str) -> str:
+    digest = hashlib.sha256()
+    base = Path(root)
+    for path in sorted(base.rglob("*")):
+        if path.is_file() and path.suffix in _SOURCE_SUFFIXES:
+            digest.update(path.relative_to(base).as_posix().encode())
+            digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def package_hash(root: str | os.PathLike | None = None) -> str:
+    """Return 16 hex digits of a SHA-256 over the package sources.
+
+    The digest covers the relative path and the bytes of every ``.py``,
+    ``.yaml`` and ``.json`` file under ``root`` (the installed ``tspaper``
+    package by default), in sorted order. It is computed once per process.
+    """
+    if root is None:
+        root = Path(__file__).parent
+    return _hash_of(str(Path(root).resolve()))
+
+
+def cache_dir() -> Path:
+    """Return the folder of this source version's cache entries."""
+    env = os.environ.get("TSPAPER_CACHE_DIR")
+    if env:
+        base = Path(env)
+    else:
+        checkout = Path(__file__).resolve().parent.parent
+        if (checkout / "_config.yml").is_file():
+            base = checkout / "_build" / "tspaper-cache"
+        else:
+            base = Path.home() / ".cache" / "tspaper"
+    return base / package_hash()
+
+
+def _off() -> bool:
+    return _state["off"] or os.environ.get("TSPAPER_CACHE", "").lower() in {
+        "off",
+        "0",
+        "no",
+    }
+
+
+@contextlib.contextmanager
+def disabled() -> Iterator[None]:
+    """Compute afresh inside the block: read nothing from the cache, write nothing."""
+    old = _state["off"]
+    _state["off"] = True
+    try:
+        yield
+    finally:
+        _state["off"] = old
+
+
+def clear() -> None:
+    """Delete this source version's cache entries."""
+    import shutil
+
+    shutil.rmtree(cache_dir(), ignore_errors=True)
+
+
+def cached(func: F) -> F:
+    """Store ``func``'s results on disk, keyed on the sources and the arguments.
+
+    The arguments must be picklable by :func:`joblib.hash` (numbers, arrays,
+    dataclasses of them); if they are not, the call computes without the
+    cache and a :class:`CacheWarning` says why. The wrapped function keeps
+    ``func``'s name, docstring and signature; ``wrapper.uncached`` calls
+    ``func`` directly.
+
+    Examples
+    --------
+    >>> @cached
+    ... def square(x):
+    ...     return x * x
+    >>> with disabled():
+    ...     square(3)
+    9
+    """
+    name = f"{func.__module__}.{func.__qualname__}"
+
+    @functools.wraps(func)
+    def wrapper(*args, **kwargs):
+        if _off():
+            return func(*args, **kwargs)
+        import cloudpickle
+        import joblib
+
+        try:
+            key = joblib.hash((name, args, sorted(kwargs.items())))
+        except Exception as exc:  # closures or open handles among the arguments
+            warnings.warn(
+                f"{name}: arguments cannot be hashed ({exc}); not cached",
+                CacheWarning,
+                stacklevel=2,
+            )
+            return func(*args, **kwargs)
+        path = cache_dir() / name / f"{key}.pkl"
+        if path.is_file():
+            try:
+                with path.open("rb") as fh:
+                    return cloudpickle.load(fh)
+            except Exception as exc:  # a truncated or stale entry
+                warnings.warn(
+                    f"{name}: cache entry unreadable ({exc}); recomputed",
+                    CacheWarning,
+                    stacklevel=2,
+                )
+        value = func(*args, **kwargs)
+        try:
+            data = cloudpickle.dumps(value)
+        except Exception as exc:
+            warnings.warn(
+                f"{name}: result cannot be stored ({exc}); not cached",
+                CacheWarning,
+                stacklevel=2,
+            )
+            return value
+        path.parent.mkdir(parents=True, exist_ok=True)
+        # Write then rename, so that a parallel reader never sees half a file.
+        fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+        os.replace(tmp, path)
+        return value
+
+    wrapper.uncached = func  # type: ignore[attr-defined]
+    return wrapper  # type: ignore[return-value]
