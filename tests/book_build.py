@@ -76,7 +76,9 @@ def build(tmp: Path) -> Build:
 def stored(path: Path) -> Build:
     """Read a build made by ``python -m tests.book_build DIR``."""
     meta = json.loads((path / "build.json").read_text())
-    return Build(meta["returncode"], (path / "build.log").read_text(), Path(meta["html"]))
+    return Build(
+        meta["returncode"], (path / "build.log").read_text(), Path(meta["html"])
+    )
 
 
 def build_or_read(tmp: Path) -> Build:

@@ -207,3 +207,67 @@ def test_every_controller_sees_the_same_noise_on_the_same_arm(setup):
     # Without a common period the two copies would see different noise.
     free = run_twin()
     assert not np.array_equal(free[0].rmse, free[1].rmse)
+
+
+# Frontier ratios: arithmetic on synthetic frontiers (no simulation).
+def _front(name, cost, error):
+    from tspaper.arm.batch import BatchResult
+
+    cost, error = np.asarray(cost, float), np.asarray(error, float)
+    n = len(cost)
+    rmse = np.zeros((n, 4))
+    rmse[:, 0] = error  # tracking_error = hypot(q1, q2) = q1 here
+    zeros = np.zeros(n)
+    res = BatchResult(
+        rmse, cost, cost, cost, zeros > 0, zeros > 0, zeros > 0, zeros, np.zeros(1)
+    )
+    return cmp.Frontier(name, np.arange(n, dtype=float), res)
+
+
+def test_frontier_error_is_exact_on_a_power_law_and_flat_beyond_the_last_point():
+    cost = np.array([1.0, 10.0, 100.0])
+    error = 0.5 * cost**-0.7  # a straight line in log-log
+    budgets = np.array([0.5, 1.0, 3.0, 50.0, 100.0, 200.0])
+    got = cmp.frontier_error(cost, error, budgets)
+    assert np.isnan(got[0])  # below the cheapest point: not extrapolated
+    np.testing.assert_allclose(got[1:-1], 0.5 * budgets[1:-1] ** -0.7, rtol=1e-12)
+    assert got[-1] == pytest.approx(error[-1], rel=1e-12)  # budget left unspent
+
+
+def test_frontier_error_ignores_dominated_points():
+    # The point (5, 9) is dominated by (1, 4): it must not bend the frontier.
+    with_bad = cmp.frontier_error([1, 5, 10], [4, 9, 1], [5.0])
+    without = cmp.frontier_error([1, 10], [4, 1], [5.0])
+    assert with_bad == pytest.approx(without, rel=1e-12)
+
+
+def test_frontier_ratio_of_a_scaled_frontier_is_the_scale_everywhere():
+    cost = np.geomspace(1, 1e3, 7)
+    base = _front("base", cost, 1 / cost)
+    twice = _front("twice", cost * 1.5, 3 / (cost * 1.5))  # ratio 3 on the overlap
+    r = cmp.frontier_ratio(twice, base)
+    assert r.low == pytest.approx(1.5) and r.high == pytest.approx(1e3)
+    np.testing.assert_allclose([r.minimum, r.median, r.maximum], 3.0, rtol=1e-12)
+
+
+def test_frontier_ratio_reports_the_range_of_a_crossing():
+    cost = np.geomspace(1, 100, 5)
+    base = _front("base", cost, 1 / cost)
+    flat = _front("flat", cost, np.full(5, 0.1))  # better below 10, worse above
+    r = cmp.frontier_ratio(flat, base)  # flat's frontier is its cheapest point
+    assert r.low == pytest.approx(1.0) and r.high == pytest.approx(100.0)
+    assert r.minimum == pytest.approx(0.1) and r.maximum == pytest.approx(10.0)
+    assert r.median == pytest.approx(1.0, rel=1e-9)
+
+
+def test_frontier_ratio_of_disjoint_frontiers_is_empty():
+    a = _front("a", [1, 2], [1, 0.5])
+    b = _front("b", [10, 20], [1, 0.5])
+    r = cmp.frontier_ratio(a, b)
+    assert len(r.budgets) == 0 and np.isnan(r.median)
+
+
+def test_frontier_ratio_refuses_a_bad_range():
+    a = _front("a", [1, 2], [1, 0.5])
+    with pytest.raises(ValueError, match="budget range"):
+        cmp.frontier_ratio(a, a, budget_range=(2.0, 1.0))
