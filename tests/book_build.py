@@ -82,7 +82,7 @@ def stored(path: Path) -> Build:
 
 
 def build_or_read(tmp: Path) -> Build:
-    """The build named by ``$TSPAPER_BOOK_BUILD``, or a new one in ``tmp``."""
+    """Return the build named by ``$TSPAPER_BOOK_BUILD``, or a new one in ``tmp``."""
     given = os.environ.get("TSPAPER_BOOK_BUILD")
     return stored(Path(given)) if given else build(tmp)
 

@@ -83,9 +83,8 @@ def reproduce(out: Path, *, fresh: bool = False, arms: int = 1000) -> dict:
 
     from .arm import comparison
     from .arm.params import PAPER_PARAMS
-    from .paper import claims
-
     from .cache import disabled
+    from .paper import claims
 
     out.mkdir(parents=True, exist_ok=True)
     progress = _Progress(len(claims.claim_functions()) + 1)

@@ -816,7 +816,7 @@ def frontier_curve(cost: ArrayLike, error: ArrayLike) -> tuple[NDArray, NDArray]
 
 
 def frontier_error(cost: ArrayLike, error: ArrayLike, budgets: ArrayLike) -> NDArray:
-    """The frontier's error at each budget, interpolated linearly in log–log.
+    """Return the frontier's error at each budget, interpolated in log–log.
 
     The frontier is the least error the family reaches within a budget.
     Between two Pareto points it is the straight line of log error against
