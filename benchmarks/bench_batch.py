@@ -18,6 +18,7 @@ from tspaper.arm import PAPER_PARAMS as P
 from tspaper.arm import batch, simulate
 from tspaper.arm import comparison as cmp
 from tspaper.arm.trajectory import LPath
+from tspaper.paper.audit import comparison_setup
 
 warnings.filterwarnings("ignore", message="Solution may be inaccurate")
 
@@ -33,7 +34,7 @@ KNOB = {
 
 
 def main(n_arms: int = 1000) -> None:
-    setup = cmp.Setup(P)
+    setup = comparison_setup(P)
     ten = LPath(t_rest=4 / 3, t_segment=3.0)  # a 10 s version of the path
     sample = cmp.sample_arms(n_arms)
     substeps = setup.substeps()

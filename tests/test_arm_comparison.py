@@ -10,6 +10,7 @@ from tspaper.arm import PAPER_PARAMS as P
 from tspaper.arm import batch, controllers, dynamics, simulate
 from tspaper.arm import comparison as cmp
 from tspaper.arm.trajectory import LPath
+from tspaper.paper.audit import comparison_setup
 
 pytestmark = pytest.mark.filterwarnings("ignore:Solution may be inaccurate:UserWarning")
 
@@ -18,7 +19,7 @@ SHORT = LPath(t_rest=0.1, t_segment=0.3)
 
 @pytest.fixture(scope="module")
 def setup():
-    return cmp.Setup(path=SHORT)
+    return comparison_setup(P, path=SHORT)
 
 
 def test_pareto_front_keeps_exactly_the_non_dominated_points():

@@ -43,3 +43,26 @@ print(json.dumps(report))
     report = json.loads(_run(code).splitlines()[-1])
     assert report["certified"] and report["simplex"]
     assert report["leaked"] == []
+
+
+def test_arm_package_never_imports_the_paper():
+    # tspaper.arm is reusable for another arm: what the article printed comes
+    # in from tspaper.paper (e.g. audit.comparison_setup), never the reverse.
+    import ast
+    from pathlib import Path
+
+    arm = Path(__file__).resolve().parents[1] / "tspaper" / "arm"
+    found = []
+    for path in sorted(arm.glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom):
+                name = ("." * node.level) + (node.module or "")
+                if "paper" in name.split("."):
+                    found.append(f"{path.name}: from {name}")
+            elif isinstance(node, ast.Import):
+                found += [
+                    f"{path.name}: import {a.name}"
+                    for a in node.names
+                    if "paper" in a.name.split(".")
+                ]
+    assert not found

@@ -85,13 +85,14 @@ def reproduce(out: Path, *, fresh: bool = False, arms: int = 1000) -> dict:
     from .arm.params import PAPER_PARAMS
     from .cache import disabled
     from .paper import claims
+    from .paper.audit import comparison_setup
 
     out.mkdir(parents=True, exist_ok=True)
     progress = _Progress(len(claims.claim_functions()) + 1)
     with disabled() if fresh else _no_context():
         computed = claims.compute(PAPER_PARAMS, progress)
         progress(f"Monte Carlo, {arms} arms")
-        setup = comparison.Setup(PAPER_PARAMS)
+        setup = comparison_setup(PAPER_PARAMS)
         mc = comparison.monte_carlo(
             setup, computed.fair.knob, comparison.sample_arms(arms)
         )

@@ -61,6 +61,11 @@ __all__ = [
     "SENSOR_NOISE",
     "PLANT_STEP",
     "fair_summary",
+    "available_families",
+    "frontier_curve",
+    "frontier_error",
+    "FrontierRatio",
+    "frontier_ratio",
     "monte_carlo_summary",
     "operating_points",
     "ref_times",
@@ -107,6 +112,12 @@ class Setup:
         Friction of the nominal arm (the Monte Carlo draws its own).
     plant_step : float
         RK4 step of the plant (s), the same at every controller rate.
+    printed_pid : tuple of 3 floats, optional
+        Gains (k_P, k_I, k_D) of a given PID, in the sign convention of
+        :class:`~tspaper.arm.controllers.PID`: the family ``"pid"`` scales
+        them. The article's are passed in by
+        :func:`tspaper.paper.audit.comparison_setup`; without them the family
+        is left out.
     new : RegulatorDesign
         The certified regulator at the path start
         (:func:`~tspaper.arm.designs.path_design`).
@@ -120,6 +131,7 @@ class Setup:
     noise: SensorNoise | None = SENSOR_NOISE
     friction: Stribeck = DEFAULT_FRICTION
     plant_step: float = PLANT_STEP
+    printed_pid: tuple | None = None
 
     def __getstate__(self) -> dict:
         # The fields only: the designs cached on the instance are rebuilt on
@@ -200,11 +212,14 @@ def _pid_family(compensation):
 
 
 def _printed_pid(setup: Setup, knob: NDArray):
-    from ..paper.audit import printed_pid
-
-    p = printed_pid(setup.params)
+    if setup.printed_pid is None:
+        raise ValueError(
+            "the family 'pid' scales given gains: set Setup.printed_pid "
+            "(tspaper.paper.audit.comparison_setup passes the article's)"
+        )
+    kp, ki, kd = (float(g) for g in setup.printed_pid)
     s = np.asarray(knob, float)[:, None]
-    return PID(s * p.kp, s * p.ki, s * p.kd, name="pid")
+    return PID(s * kp, s * ki, s * kd, name="pid")
 
 
 def _ct(setup: Setup, knob: NDArray):
@@ -499,12 +514,17 @@ def tile_arms(arms: ArmBatch, times: int) -> ArmBatch:
     )
 
 
+def available_families(setup: Setup) -> list[str]:
+    """Return the families the setup can build: all, but "pid" only with given gains."""
+    return [n for n in FAMILIES if n != "pid" or setup.printed_pid is not None]
+
+
 def frontiers(
     setup: Setup | None = None, families=None, **options
 ) -> dict[str, Frontier]:
     """Sweep every family's knob over its grid on the nominal arm (one stacked batch)."""
     setup = Setup() if setup is None else setup
-    names = list(FAMILIES) if families is None else list(families)
+    names = available_families(setup) if families is None else list(families)
     picks = {n: FAMILIES[n].grid for n in names}
     runs = run_families(setup, picks, **options)
     return {n: Frontier(n, np.asarray(picks[n], float), runs[n]) for n in names}

@@ -27,6 +27,7 @@ from ..ts.uncertainty import NormBounded
 from . import printed
 
 __all__ = [
+    "comparison_setup",
     "paper_reduced_model",
     "paper_uncertainty",
     "membership_pairing",
@@ -133,6 +134,19 @@ def printed_pid(params=PAPER_PARAMS, compensation: str = "none") -> PID:
     """
     g = printed.PID_GAINS
     return PID(-g["KP"], -g["KI"], -g["KD"], params=params, compensation=compensation)
+
+
+def comparison_setup(params=PAPER_PARAMS, **fields):
+    """Return the fair comparison's :class:`~tspaper.arm.comparison.Setup` with the printed PID.
+
+    The family "PID as printed" scales the article's gains
+    (:func:`printed_pid`); ``fields`` sets the setup's other fields.
+    """
+    from ..arm.comparison import Setup
+
+    p = printed_pid(params)
+    gains = tuple(float(np.asarray(g).ravel()[0]) for g in (p.kp, p.ki, p.kd))
+    return Setup(params, printed_pid=gains, **fields)
 
 
 def standard_controllers(

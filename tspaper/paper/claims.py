@@ -466,9 +466,10 @@ def section5(params=PAPER_PARAMS, fair=None) -> Evidence:
     ``data["fair"]`` the comparison.
     """
     from ..arm import comparison
+    from .audit import comparison_setup
 
     fair = (
-        comparison.fair_comparison(comparison.Setup(params)) if fair is None else fair
+        comparison.fair_comparison(comparison_setup(params)) if fair is None else fair
     )
     judged = fair_items(fair, params)
     return Evidence(
