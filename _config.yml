@@ -33,6 +33,9 @@ launch_buttons:
 sphinx:
   local_extensions:
     tspaper_cache: book/_ext
+    # Executes the chapters two at a time into that cache before Sphinx
+    # reads them (in cache mode only).
+    tspaper_parallel: book/_ext
     # MathJax from $TSPAPER_MATHJAX_DIR when set, so the HTML reads offline.
     tspaper_mathjax: book/_ext
     # {glue:table}: glued DataFrames numbered as tables, not as figures.

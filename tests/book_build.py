@@ -40,8 +40,10 @@ class Build:
 
 def _config(tmp: Path) -> Path:
     cfg = yaml.safe_load((ROOT / "_config.yml").read_text())
-    # Force execution: never trust a cache in a test.
-    cfg["execute"]["execute_notebooks"] = "force"
+    # Every chapter is executed: the execution cache lives inside the output
+    # folder, which build() empties first, so nothing stored is trusted. The
+    # cache mode lets book/_ext/tspaper_parallel.py run two chapters at once.
+    cfg["execute"]["execute_notebooks"] = "cache"
     cfg["bibtex_bibfiles"] = [str(BOOK / f) for f in cfg["bibtex_bibfiles"]]
     cfg["sphinx"]["local_extensions"] = {
         k: str(ROOT / v) for k, v in cfg["sphinx"]["local_extensions"].items()
@@ -56,6 +58,7 @@ def build(tmp: Path) -> Build:
         Path(sys.executable).with_name("jupyter-book")
     )
     out = tmp / "out"
+    shutil.rmtree(out / "_build" / ".jupyter_cache", ignore_errors=True)
     cmd = [
         exe,
         "build",

@@ -30,7 +30,7 @@ def test_a_second_call_with_the_same_arguments_is_read_from_disk(store):
     square, calls = _counting()
     assert square(3) == 9 and square(3) == 9
     assert calls == [3]
-    assert list((store / cache.package_hash()).rglob("*.pkl"))
+    assert list(cache.cache_dir().rglob("*.pkl"))
 
 
 def test_other_arguments_are_other_entries(store):

@@ -3,7 +3,8 @@
 :func:`cached` wraps a function so that its result is stored under a key
 made of the function's name and its arguments (hashed by
 :func:`joblib.hash`), in a folder named after :func:`package_hash`, the
-hash of every source file of :mod:`tspaper`. The chapters, the scorecard,
+hash of every source file of :mod:`tspaper` and of the versions of the
+numerical packages (:func:`environment_hash`). The chapters, the scorecard,
 ``python -m tspaper reproduce`` and the tests call the same functions, so
 they read the same entries; a change to any source file gives a new folder
 and everything is computed again.
@@ -29,7 +30,16 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any, TypeVar
 
-__all__ = ["cached", "cache_dir", "package_hash", "disabled", "clear", "CacheWarning"]
+__all__ = [
+    "cached",
+    "cache_dir",
+    "package_hash",
+    "environment_hash",
+    "KEYED_PACKAGES",
+    "disabled",
+    "clear",
+    "CacheWarning",
+]
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -64,8 +74,31 @@ def package_hash(root: str | os.PathLike | None = None) -> str:
     return _hash_of(str(Path(root).resolve()))
 
 
+#: Installed packages whose versions are part of the cache key: a new solver
+#: or numpy release may change the numbers as much as a source change does.
+KEYED_PACKAGES = ("numpy", "scipy", "sympy", "cvxpy", "clarabel", "scs", "numba")
+
+
+@functools.lru_cache(maxsize=1)
+def environment_hash() -> str:
+    """Return 8 hex digits over the Python version and :data:`KEYED_PACKAGES`' versions."""
+    import platform
+    from importlib.metadata import PackageNotFoundError, version
+
+    parts = [platform.python_version()]
+    for name in KEYED_PACKAGES:
+        try:
+            parts.append(f"{name}=={version(name)}")
+        except PackageNotFoundError:
+            parts.append(f"{name} missing")
+    return hashlib.sha256(";".join(parts).encode()).hexdigest()[:8]
+
+
 def cache_dir() -> Path:
-    """Return the folder of this source version's cache entries."""
+    """Return the folder of this source version's cache entries.
+
+    Its name joins :func:`package_hash` and :func:`environment_hash`.
+    """
     env = os.environ.get("TSPAPER_CACHE_DIR")
     if env:
         base = Path(env)
@@ -75,7 +108,7 @@ def cache_dir() -> Path:
             base = checkout / "_build" / "tspaper-cache"
         else:
             base = Path.home() / ".cache" / "tspaper"
-    return base / package_hash()
+    return base / f"{package_hash()}-{environment_hash()}"
 
 
 def _off() -> bool:
