@@ -76,8 +76,6 @@ def _pending(env, docnames) -> list[tuple]:
         if reader is None:
             continue
         nb = reader.read(text)
-        if not any(c.cell_type == "code" for c in nb.cells):
-            continue
         try:
             cache.match_cache_notebook(nb)
             continue  # already executed for these sources
