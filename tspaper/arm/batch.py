@@ -19,10 +19,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import dynamics
+from . import dynamics, kernel
 from .friction import DEFAULT_FRICTION, Stribeck
 from .params import PAPER_PARAMS, RobotParams
-from .simulate import RATE, SUBSTEPS, SensorNoise, rk4_step
+from .simulate import RATE, SUBSTEPS, SensorNoise, kernel_law, rk4_step
 from .trajectory import DEFAULT_PATH, LPath
 
 __all__ = ["ArmBatch", "BatchResult", "simulate_batch", "stribeck_batch"]
@@ -283,6 +283,38 @@ def simulate_batch(
     period = B if noise_period is None else int(noise_period)
     if noise is not None and (period < 1 or B % period):
         raise ValueError(f"noise_period {period} must divide the batch size {B}")
+    law = kernel_law(controller, ref, dt, B)
+    if law is not None:
+        out = kernel.execute(
+            law,
+            kernel.plant_rows(
+                coeffs, k1, k2, (arms.tau_s, arms.tau_c, arms.v_s, arms.v_stick)
+            ),
+            ref,
+            tau_d,
+            dt=dt,
+            substeps=substeps,
+            noise=noise,
+            period=period,
+            torque_limit=lim,
+            region=region,
+            error_region=error_region,
+            keep=keep,
+        )
+        return _result(
+            out.sse,
+            out.peak,
+            out.effort,
+            out.corrective,
+            out.left,
+            out.diverged >= 0,
+            out.saturated,
+            out.stuck,
+            n,
+            t,
+            out.x,
+            out.u,
+        )
     draw = None if noise is None else noise.stream(period)
     controller.prepare(ref)
     state = [np.full(B, v) for v in xd[0]]
@@ -357,6 +389,15 @@ def simulate_batch(
                 diverged |= bad
                 for i in range(4):
                     state[i] = np.where(bad, xd[k + 1, i], state[i])
+    return _result(
+        sse, peak, effort, corrective, left, diverged, saturated, stuck, n, t, X, U
+    )
+
+
+def _result(
+    sse, peak, effort, corrective, left, diverged, saturated, stuck, n, t, X, U
+) -> BatchResult:
+    """The metrics of a batch run from its sums; a diverged arm's are inf."""
     rmse = np.sqrt(sse / n)
     rmse[diverged] = np.inf
     for a in (peak, effort, corrective):

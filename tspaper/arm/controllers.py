@@ -27,6 +27,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import dynamics
+from .kernel import BASE_FEEDFORWARD, KernelLaw, pad_xi
 
 __all__ = [
     "PID",
@@ -38,6 +39,7 @@ __all__ = [
     "reference_linearisation",
     "unchecked_memberships",
     "clipped_memberships",
+    "Memberships",
     "CT_BANDWIDTH",
     "COMPENSATIONS",
 ]
@@ -125,6 +127,26 @@ class PID:
         self.integral = self.integral + e * dt
         return u + _model_torque(self.compensation, k, x, self._ff, self.params)
 
+    def kernel_law(self, ref, dt: float, size: int) -> KernelLaw:
+        """The law for the compiled kernel: u = base − K ξ on ``size`` arms.
+
+        K = [[kI1, 0, kP1, 0, kD1, 0], [0, kI2, 0, kP2, 0, kD2]] on
+        ξ = (ι, e, ė) with e = x − x_d: the same law, since this PID's error
+        is q_d − q.
+        """
+        kp, ki, kd = (np.broadcast_to(g, (size, 2)) for g in (self.kp, self.ki, self.kd))
+        K = np.zeros((size, 2, 6))
+        for i in range(2):
+            K[:, i, i], K[:, i, 2 + i], K[:, i, 4 + i] = ki[:, i], kp[:, i], kd[:, i]
+        ff = _feedforward(ref, self.params) if self.compensation == "feedforward" else None
+        return KernelLaw.linear(
+            K[0] if np.all(K == K[:1]) else K,
+            size,
+            self.params,
+            COMPENSATIONS.index(self.compensation),
+            ff,
+        )
+
 
 def pid_gains(
     params, omega: ArrayLike, q: ArrayLike
@@ -154,28 +176,38 @@ def pid_gains(
 
 @dataclass
 class ComputedTorque:
-    """u = M(q)(q̈_d + K_D ė + K_P e) + C(q, q̇) q̇ + K q̇ + G(q), K_P = ω², K_D = 2ω.
+    """u = M(q)(q̈_d + K_D ė + K_P e + K_I ∫e dt) + C(q, q̇) q̇ + K q̇ + G(q), e = q_d − q.
 
-    ``omega`` is a float or a (B, 1) column, one bandwidth per arm.
+    K_P = ω², K_D = 2ω; ``omega`` is a float or a (B, 1) column, one
+    bandwidth per arm. ``ki`` (default 0) adds an integral of the error to
+    the outer loop: computed torque with a PID outer loop.
     """
 
     params: object
     omega: ArrayLike = CT_BANDWIDTH
     name: str = "ct"
+    ki: ArrayLike = 0.0
 
     def prepare(self, ref) -> None:
-        """Read the bandwidth as an array; nothing depends on ``ref``."""
+        """Read the bandwidth as an array and zero the integral of the error."""
         self._w = np.asarray(self.omega, float)
+        self._ki = np.asarray(self.ki, float)
+        self.integral = np.zeros(2)
 
     def __call__(self, k, x, ref, dt) -> NDArray:
         """Return the torques (..., 2) at sample ``k`` for the measured state ``x``."""
         w = self._w
-        v = (
-            ref.ddq[k]
-            + 2 * w * (ref.dq[k] - x[..., 2:])
-            + w**2 * (ref.q[k] - x[..., :2])
-        )
+        e = ref.q[k] - x[..., :2]
+        v = ref.ddq[k] + 2 * w * (ref.dq[k] - x[..., 2:]) + w**2 * e
+        if np.any(self._ki != 0):
+            v = v + self._ki * self.integral
+        self.integral = self.integral + e * dt
         return dynamics.inverse_dynamics(x[..., :2], x[..., 2:], v, self.params)
+
+    def kernel_law(self, ref, dt: float, size: int) -> KernelLaw:
+        """The law for the compiled kernel, with k_P = ω², k_D = 2ω and k_I."""
+        w = np.asarray(self.omega, float)
+        return KernelLaw.computed_torque(w**2, 2 * w, self.ki, size, self.params)
 
 
 @dataclass
@@ -191,8 +223,9 @@ class PDCTracking:
     ----------
     params : RobotParams
         The controller's model.
-    gains : ndarray (r, m, n) or (B, r, m, n)
-        One set of gains, or one per arm of a batch.
+    gains : ndarray (r, 2, 4) or (B, r, 2, 4); or (r, 2, 6), (B, r, 2, 6)
+        One set of gains, or one per arm of a batch; on e = x − x_d, or on
+        ξ = (ι, e) with the integral ι = ∫ (q − q_d) dt (integral action).
     memberships : callable
         x -> (..., r).
     set_point : array_like (4,), optional
@@ -216,6 +249,7 @@ class PDCTracking:
         self._flat = g.reshape(g.shape[:-2] + (-1,))
         self._s = np.asarray(self.scale, float)
         self._x0 = None if self.set_point is None else np.asarray(self.set_point, float)
+        self.integral = np.zeros(2)
 
     def __call__(self, k, x, ref, dt) -> NDArray:
         """Return the torques (..., 2) at sample ``k`` for the measured state ``x``."""
@@ -224,11 +258,43 @@ class PDCTracking:
         K = np.einsum("...r,...rk->...k", h, self._flat)
         K = K.reshape(K.shape[:-1] + (m, n)) * self._s
         e = x - self._xd[k]
+        xi = _xi(self, e, dt) if n == 6 else e
         return (
             self._ff[k]
             + dynamics.gravity_torque(x[..., :2], self.params)
-            - np.einsum("...ij,...j->...i", K, e)
+            - np.einsum("...ij,...j->...i", K, xi)
         )
+
+    def kernel_law(self, ref, dt: float, size: int) -> KernelLaw | None:
+        """The law for the compiled kernel, or None if the memberships have no kernel form.
+
+        The memberships must be a :class:`Memberships` whose model's premise
+        function carries a ``kernel_premises`` description
+        (:func:`tspaper.arm.models.kernel_premises`).
+        """
+        model = getattr(self.memberships, "model", None)
+        prem = getattr(getattr(model, "premises", None), "kernel_premises", None)
+        if prem is None:
+            return None
+        return KernelLaw.fuzzy(
+            pad_xi(self.gains),
+            size,
+            self.params,
+            prem,
+            model.bounds,
+            clip=self.memberships.clip,
+            shift=self.set_point,
+            scale=self.scale,
+            base=BASE_FEEDFORWARD,
+            ff=_feedforward(ref, self.params),
+        )
+
+
+def _xi(controller, e: NDArray, dt: float) -> NDArray:
+    """ξ = (ι, e) with the integral ι = ∫ e_q dt before this sample; then advance ι."""
+    iota = np.broadcast_to(controller.integral, e.shape[:-1] + (2,))
+    controller.integral = iota + e[..., :2] * dt
+    return np.concatenate([iota, e], -1)
 
 
 def reference_linearisation(params, ref, step: float = 1e-6) -> tuple[NDArray, NDArray]:
@@ -301,8 +367,9 @@ class LQRTracking:
     ----------
     times : ndarray (S,)
         Times (s) of the schedule.
-    gains : ndarray (S, 2, 4) or (B, S, 2, 4)
-        One schedule, or one per arm of a batch.
+    gains : ndarray (S, 2, 4) or (B, S, 2, 4); or (S, 2, 6), (B, S, 2, 6)
+        One schedule, or one per arm of a batch; on e = x − x_d, or on
+        ξ = (ι, e) with ι = ∫ (q − q_d) dt (LQI).
     """
 
     params: object
@@ -320,29 +387,66 @@ class LQRTracking:
             lambda c: np.interp(ref.t, self.times, c), -1, flat
         )
         self._K = np.moveaxis(interp, -1, 0).reshape(
-            (len(ref.t),) + g.shape[:-3] + (2, 4)
+            (len(ref.t),) + g.shape[:-3] + g.shape[-2:]
         )
+        self.integral = np.zeros(2)
 
     def __call__(self, k, x, ref, dt) -> NDArray:
         """Return the torques (..., 2) at sample ``k`` for the measured state ``x``."""
         e = x - self._xd[k]
+        xi = _xi(self, e, dt) if self._K.shape[-1] == 6 else e
         return (
             self._ff[k]
             + dynamics.gravity_torque(x[..., :2], self.params)
-            - np.einsum("...ij,...j->...i", self._K[k], e)
+            - np.einsum("...ij,...j->...i", self._K[k], xi)
+        )
+
+    def kernel_law(self, ref, dt: float, size: int) -> KernelLaw:
+        """The law for the compiled kernel: the interpolated gains as a table (N, T, 2, 6).
+
+        T = 1 for one schedule shared by every arm (nothing is repeated per arm).
+        """
+        self.prepare(ref)
+        K = self._K.reshape((len(ref.t), -1) + self._K.shape[-2:])
+        return KernelLaw.table(
+            pad_xi(K), size, self.params, BASE_FEEDFORWARD, self._ff
         )
 
 
-def unchecked_memberships(model):
-    """Return x -> memberships that never raise; the simulator flags region exits."""
-    return lambda x: model.memberships_from_premises(model.premises(x))
+@dataclass(frozen=True)
+class Memberships:
+    """x -> memberships of ``model``, with the premises clipped to their bounds or not.
+
+    The compiled kernel reads ``model`` and ``clip``
+    (:meth:`PDCTracking.kernel_law`).
+    """
+
+    model: object
+    clip: bool = True
+
+    def __call__(self, x) -> NDArray:
+        """Memberships (..., r) at the states ``x``."""
+        z = self.model.premises(x)
+        if self.clip:
+            lo, hi = np.asarray(self.model.bounds, float).T
+            z = np.clip(z, lo, hi)
+        return self.model.memberships_from_premises(z)
 
 
-def clipped_memberships(model):
+def unchecked_memberships(model) -> Memberships:
+    """Return x -> memberships, with no region check; the simulator flags region exits.
+
+    The premises are not clipped: numpy raises if one leaves its bounds,
+    while the kernel clips every weight to [0, 1] (the same numbers
+    wherever numpy does not raise).
+    """
+    return Memberships(model, clip=False)
+
+
+def clipped_memberships(model) -> Memberships:
     """Return x -> memberships with the premises clipped to their bounds (convex).
 
     Outside the model's premise bounds the blend stays a convex combination
     of the designed gains instead of extrapolating them.
     """
-    lo, hi = np.asarray(model.bounds, float).T
-    return lambda x: model.memberships_from_premises(np.clip(model.premises(x), lo, hi))
+    return Memberships(model, clip=True)

@@ -23,6 +23,7 @@ from ..ts.reduction import (
 from ..ts.region import Region
 from ..ts.sector import SectorModel, sector_model
 from . import dynamics
+from .kernel import PREMISES_TRAPEZOID, KernelPremises
 from .params import PAPER_PARAMS, lumped_coefficients
 from .premises import (
     PAPER_REGION,
@@ -40,6 +41,7 @@ __all__ = [
     "gravity_model",
     "descriptor_model",
     "PAPER_KEPT",
+    "kernel_premises",
 ]
 
 #: The premises the paper keeps (section 4); the other eight are frozen.
@@ -181,6 +183,11 @@ def trapezoid_model(
         z[..., 4] = a3 * z[..., 10] + a2 * z[..., 9]
         return matrices(z)
 
+    zeta.kernel_premises = KernelPremises(
+        PREMISES_TRAPEZOID,
+        2,
+        tuple(float(v) for v in (a1, a2, a3, z11lo, z11hi, base, z10hi)),
+    )
     model = sector_model(
         zeta, [[z11lo, z11hi], [-1.0, 1.0]], zeta_matrices, ("z11", "zeta"), region
     )
@@ -192,6 +199,17 @@ def trapezoid_model(
         kept=PAPER_KEPT,
         exact=exact,
     )
+
+
+def kernel_premises(model) -> KernelPremises | None:
+    """How the compiled kernel computes ``model``'s premises, or None if it cannot.
+
+    A model declares it on its premise function: ``premises.kernel_premises
+    = KernelPremises(...)`` (:class:`tspaper.arm.kernel.KernelPremises`), as
+    :func:`gravity_model` and :func:`trapezoid_model` do. A T-S controller
+    on a model without one runs in the Python loop.
+    """
+    return getattr(getattr(model, "premises", None), "kernel_premises", None)
 
 
 def _slope_range(
@@ -278,6 +296,8 @@ def gravity_model(
         c = np.cos(xs[1] + e[..., 1])
         z11 = dynamics.inverse_mass_determinant(c, params.coefficients)
         return np.concatenate([np.stack([c, z11], -1), _gravity_slopes(e, xs)], -1)
+
+    premises.kernel_premises = KernelPremises.gravity(params.coefficients, xs, 4)
 
     def matrices(zt):
         zt = np.asarray(zt, float)

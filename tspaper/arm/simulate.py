@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
 
-from . import dynamics
+from . import dynamics, kernel
 from .friction import DEFAULT_FRICTION, NO_FRICTION, Stribeck
 from .params import PAPER_PARAMS
 from .trajectory import DEFAULT_PATH, LPath
@@ -33,6 +33,7 @@ __all__ = [
     "rk4_step",
     "RATE",
     "SUBSTEPS",
+    "kernel_law",
 ]
 
 #: Controller sampling rate (Hz) and RK4 plant steps per sample.
@@ -162,6 +163,16 @@ class SensorNoise:
         sigma = np.asarray(self.sigma, float)
         return lambda: rng.standard_normal((arms, 4)) * sigma
 
+    def blocks(self, arms: int = 1) -> Callable[[int], NDArray]:
+        """Return ``draw(count)`` giving (count, arms, 4): ``count`` draws of :meth:`stream` at once.
+
+        The same numbers, in the same order, as ``count`` calls of the
+        :meth:`stream` draw function.
+        """
+        rng = np.random.default_rng(self.seed)
+        sigma = np.asarray(self.sigma, float)
+        return lambda count: rng.standard_normal((count, arms, 4)) * sigma
+
 
 @dataclass(frozen=True)
 class SimResult:
@@ -233,28 +244,31 @@ def rk4_step(
     )
 
 
-def _friction(x, tau1, tau2, friction: Stribeck, p):
-    """Friction torques and stuck flags at state x (floats)."""
-    h1, h2, m11, m12, m22 = dynamics.bias_and_mass(*x, p.coefficients, p.k1, p.k2)
-    det = m11 * m22 - m12 * m12
-    return friction.torques(
-        x[2], x[3], tau1 - h1, tau2 - h2, (m22 / det, -m12 / det, m11 / det)
-    )
-
-
 def _step(x, tau1, tau2, friction, p, h):
-    """Friction, Karnopp reset and one RK4 step (floats); returns x, tf1, tf2, st1, st2."""
-    tf1 = tf2 = 0.0
-    st1 = st2 = False
-    if friction.active:
-        tf1, tf2, st1, st2 = _friction(x, tau1, tau2, friction, p)
-        if st1 or st2:
-            x = [
-                0.0 if st1 and i == 2 else 0.0 if st2 and i == 3 else v
-                for i, v in enumerate(x)
-            ]
-    x = rk4_step(x, tau1 - tf1, tau2 - tf2, h, p.coefficients, p.k1, p.k2)
-    return x, tf1, tf2, st1, st2
+    """Friction, Karnopp reset and one RK4 step (floats); returns x, tf1, tf2, st1, st2.
+
+    The compiled :func:`tspaper.arm.kernel.plant_step`, called from Python.
+    """
+    q1, q2, w1, w2, tf1, tf2, st1, st2 = kernel.plant_step(
+        *map(float, x),
+        float(tau1),
+        float(tau2),
+        float(h),
+        (*map(float, p.coefficients), float(p.k1), float(p.k2)),
+        (
+            float(friction.tau_s),
+            float(friction.tau_c),
+            float(friction.v_s),
+            float(friction.v_stick),
+        ),
+    )
+    return (q1, q2, w1, w2), tf1, tf2, bool(st1), bool(st2)
+
+
+def kernel_law(controller, ref, dt: float, size: int):
+    """The controller's :class:`~tspaper.arm.kernel.KernelLaw`, or None (Python loop)."""
+    make = getattr(controller, "kernel_law", None)
+    return None if make is None else make(ref, dt, size)
 
 
 def simulate(
@@ -310,6 +324,65 @@ def simulate(
     ref = path.reference(t, params)
     xd = ref.x
     h = dt / substeps
+    tau_d = dynamics.inverse_dynamics(ref.q, ref.dq, ref.ddq, params)
+    name = getattr(controller, "name", "controller")
+    law = kernel_law(controller, ref, dt, 1)
+    if law is not None:
+        plant = kernel.plant_rows(
+            params.coefficients,
+            params.k1,
+            params.k2,
+            (friction.tau_s, friction.tau_c, friction.v_s, friction.v_stick),
+        )
+        out = kernel.execute(
+            law,
+            plant,
+            ref,
+            tau_d,
+            dt=dt,
+            substeps=substeps,
+            noise=noise,
+            torque_limit=torque_limit,
+            stop=True,
+            keep=True,
+        )
+        if out.diverged[0] >= 0:
+            raise RuntimeError(
+                f"{name}: state became non-finite at t = {t[out.diverged[0]]:.3f} s "
+                "(unstable closed loop)"
+            )
+        X, U, TF, ST = out.x[:, 0], out.u[:, 0], out.friction[:, 0], out.stuck_flags[:, 0]
+    else:
+        X, U, TF, ST = _python_loop(
+            controller, ref, dt, substeps, params, friction, torque_limit, noise
+        )
+    err = X - xd
+    rmse = dict(
+        zip(("q1", "q2", "dq1", "dq2"), np.sqrt(np.mean(err**2, axis=0)).tolist())
+    )
+    left = bool(region is not None and not np.all(region.contains(X)))
+    du = U - tau_d
+    return SimResult(
+        t,
+        X,
+        xd,
+        U,
+        TF,
+        ST,
+        rmse,
+        float(np.abs(U).max()),
+        float(np.sum(np.sum(U**2, 1)[:-1]) * dt),
+        float(np.sum(np.sum(du**2, 1)[:-1]) * dt),
+        left,
+        name,
+    )
+
+
+def _python_loop(controller, ref, dt, substeps, params, friction, torque_limit, noise):
+    """The sampled-data loop in Python, for controllers without a kernel law."""
+    xd = ref.x
+    n = len(xd)
+    h = dt / substeps
     X = np.empty((n, 4))
     U = np.empty((n, 2))
     TF = np.zeros((n, 2))
@@ -337,28 +410,9 @@ def simulate(
         if not all(math.isfinite(v) for v in x):
             raise RuntimeError(
                 f"{getattr(controller, 'name', 'controller')}: state became "
-                f"non-finite at t = {t[k]:.3f} s (unstable closed loop)"
+                f"non-finite at t = {ref.t[k]:.3f} s (unstable closed loop)"
             )
-    err = X - xd
-    rmse = dict(
-        zip(("q1", "q2", "dq1", "dq2"), np.sqrt(np.mean(err**2, axis=0)).tolist())
-    )
-    left = bool(region is not None and not np.all(region.contains(X)))
-    du = U - dynamics.inverse_dynamics(ref.q, ref.dq, ref.ddq, params)
-    return SimResult(
-        t,
-        X,
-        xd,
-        U,
-        TF,
-        ST,
-        rmse,
-        float(np.abs(U).max()),
-        float(np.sum(np.sum(U**2, 1)[:-1]) * dt),
-        float(np.sum(np.sum(du**2, 1)[:-1]) * dt),
-        left,
-        getattr(controller, "name", "controller"),
-    )
+    return X, U, TF, ST
 
 
 def compare(
