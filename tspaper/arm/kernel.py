@@ -41,6 +41,7 @@ __all__ = [
     "premises",
     "control",
     "run",
+    "run_serial",
     "KernelLaw",
     "KernelPremises",
     "LINEAR",
@@ -360,6 +361,93 @@ def _blend(p, off, y0, y1, ints, floats, gains, s):
 # --------------------------------------------------------------------------
 # The tracking loop
 # --------------------------------------------------------------------------
+@njit(**_JIT)
+def _advance(
+    b,
+    k0, k1, n, dt, h, substeps,
+    xd, ddq, tau_d, plant,
+    noise, period, lim, box, error_box,
+    ints, floats, ff, gains, scale, part, local,
+    state, iota, sse, peak, effort, corrective, left, saturated, stuck, diverged,
+    stop, keep, X, U, TF, ST,
+):  # fmt: skip
+    """Advance arm ``b`` from sample ``k0`` to ``k1``: the body of :func:`run`."""
+    noisy = noise.shape[0] > 0
+    if stop and diverged[b] >= 0:
+        return
+    c7 = (plant[b, 0], plant[b, 1], plant[b, 2], plant[b, 3], plant[b, 4],
+          plant[b, 5], plant[b, 6])  # fmt: skip
+    f4 = (plant[b, 7], plant[b, 8], plant[b, 9], plant[b, 10])
+    p = part[b]
+    j = local[b]
+    s = scale[b]
+    x0, x1, x2, x3 = state[b, 0], state[b, 1], state[b, 2], state[b, 3]
+    i1, i2 = iota[b, 0], iota[b, 1]
+    for k in range(k0, k1):
+        y0, y1, y2, y3 = x0, x1, x2, x3
+        if noisy:
+            r = b % period
+            y0 = x0 + noise[k - k0, r, 0]
+            y1 = x1 + noise[k - k0, r, 1]
+            y2 = x2 + noise[k - k0, r, 2]
+            y3 = x3 + noise[k - k0, r, 3]
+        u1, u2 = control(
+            p, j, k, y0, y1, y2, y3, i1, i2, xd, ddq, ints, floats, ff, gains, s
+        )
+        i1 = i1 + (y0 - xd[k, 0]) * dt
+        i2 = i2 + (y1 - xd[k, 1]) * dt
+        if abs(u1) > lim[0] or abs(u2) > lim[1]:
+            saturated[b] = True
+            u1 = min(max(u1, -lim[0]), lim[0])  # np.clip
+            u2 = min(max(u2, -lim[1]), lim[1])
+        e0, e1, e2, e3 = x0 - xd[k, 0], x1 - xd[k, 1], x2 - xd[k, 2], x3 - xd[k, 3]
+        sse[b, 0] += e0 * e0
+        sse[b, 1] += e1 * e1
+        sse[b, 2] += e2 * e2
+        sse[b, 3] += e3 * e3
+        m = max(abs(u1), abs(u2))
+        if not m <= peak[b]:
+            peak[b] = m
+        if not (
+            box[0, 0] <= x0 <= box[0, 1]
+            and box[1, 0] <= x1 <= box[1, 1]
+            and box[2, 0] <= x2 <= box[2, 1]
+            and box[3, 0] <= x3 <= box[3, 1]
+            and error_box[0, 0] <= e0 <= error_box[0, 1]
+            and error_box[1, 0] <= e1 <= error_box[1, 1]
+            and error_box[2, 0] <= e2 <= error_box[2, 1]
+            and error_box[3, 0] <= e3 <= error_box[3, 1]
+        ):
+            left[b] = True
+        if keep:
+            X[k, b, 0], X[k, b, 1], X[k, b, 2], X[k, b, 3] = x0, x1, x2, x3
+            U[k, b, 0], U[k, b, 1] = u1, u2
+        if k == n - 1:
+            break
+        effort[b] += (u1 * u1 + u2 * u2) * dt
+        d1 = u1 - tau_d[k, 0]
+        d2 = u2 - tau_d[k, 1]
+        corrective[b] += (d1 * d1 + d2 * d2) * dt
+        for sub in range(substeps):
+            x0, x1, x2, x3, tf1, tf2, st1, st2 = plant_step(
+                x0, x1, x2, x3, u1, u2, h, c7, f4
+            )
+            if sub == 0:
+                if st1 and st2:
+                    stuck[b] += 1.0
+                if keep:
+                    TF[k, b, 0], TF[k, b, 1] = tf1, tf2
+                    ST[k, b, 0], ST[k, b, 1] = st1, st2
+        if not math.isfinite(x0 + x1 + x2 + x3):
+            if diverged[b] < 0:
+                diverged[b] = k
+            if stop:
+                break
+            x0, x1, x2, x3 = xd[k + 1, 0], xd[k + 1, 1], xd[k + 1, 2], xd[k + 1, 3]
+    state[b, 0], state[b, 1], state[b, 2], state[b, 3] = x0, x1, x2, x3
+    iota[b, 0], iota[b, 1] = i1, i2
+
+
 @njit(parallel=True, **_JIT)
 def run(
     k0, k1, n, dt, h, substeps,
@@ -395,82 +483,32 @@ def run(
     keep : bool
         Store x, u, τf and the stuck flags in X, U, TF, ST (n, B, ·).
     """
-    B = state.shape[0]
-    noisy = noise.shape[0] > 0
-    for b in prange(B):
-        if stop and diverged[b] >= 0:
-            continue
-        c7 = (plant[b, 0], plant[b, 1], plant[b, 2], plant[b, 3], plant[b, 4],
-              plant[b, 5], plant[b, 6])  # fmt: skip
-        f4 = (plant[b, 7], plant[b, 8], plant[b, 9], plant[b, 10])
-        p = part[b]
-        j = local[b]
-        s = scale[b]
-        x0, x1, x2, x3 = state[b, 0], state[b, 1], state[b, 2], state[b, 3]
-        i1, i2 = iota[b, 0], iota[b, 1]
-        for k in range(k0, k1):
-            y0, y1, y2, y3 = x0, x1, x2, x3
-            if noisy:
-                r = b % period
-                y0 = x0 + noise[k - k0, r, 0]
-                y1 = x1 + noise[k - k0, r, 1]
-                y2 = x2 + noise[k - k0, r, 2]
-                y3 = x3 + noise[k - k0, r, 3]
-            u1, u2 = control(
-                p, j, k, y0, y1, y2, y3, i1, i2, xd, ddq, ints, floats, ff, gains, s
-            )
-            i1 = i1 + (y0 - xd[k, 0]) * dt
-            i2 = i2 + (y1 - xd[k, 1]) * dt
-            if abs(u1) > lim[0] or abs(u2) > lim[1]:
-                saturated[b] = True
-                u1 = min(max(u1, -lim[0]), lim[0])  # np.clip
-                u2 = min(max(u2, -lim[1]), lim[1])
-            e0, e1, e2, e3 = x0 - xd[k, 0], x1 - xd[k, 1], x2 - xd[k, 2], x3 - xd[k, 3]
-            sse[b, 0] += e0 * e0
-            sse[b, 1] += e1 * e1
-            sse[b, 2] += e2 * e2
-            sse[b, 3] += e3 * e3
-            m = max(abs(u1), abs(u2))
-            if not m <= peak[b]:
-                peak[b] = m
-            if not (
-                box[0, 0] <= x0 <= box[0, 1]
-                and box[1, 0] <= x1 <= box[1, 1]
-                and box[2, 0] <= x2 <= box[2, 1]
-                and box[3, 0] <= x3 <= box[3, 1]
-                and error_box[0, 0] <= e0 <= error_box[0, 1]
-                and error_box[1, 0] <= e1 <= error_box[1, 1]
-                and error_box[2, 0] <= e2 <= error_box[2, 1]
-                and error_box[3, 0] <= e3 <= error_box[3, 1]
-            ):
-                left[b] = True
-            if keep:
-                X[k, b, 0], X[k, b, 1], X[k, b, 2], X[k, b, 3] = x0, x1, x2, x3
-                U[k, b, 0], U[k, b, 1] = u1, u2
-            if k == n - 1:
-                break
-            effort[b] += (u1 * u1 + u2 * u2) * dt
-            d1 = u1 - tau_d[k, 0]
-            d2 = u2 - tau_d[k, 1]
-            corrective[b] += (d1 * d1 + d2 * d2) * dt
-            for sub in range(substeps):
-                x0, x1, x2, x3, tf1, tf2, st1, st2 = plant_step(
-                    x0, x1, x2, x3, u1, u2, h, c7, f4
-                )
-                if sub == 0:
-                    if st1 and st2:
-                        stuck[b] += 1.0
-                    if keep:
-                        TF[k, b, 0], TF[k, b, 1] = tf1, tf2
-                        ST[k, b, 0], ST[k, b, 1] = st1, st2
-            if not math.isfinite(x0 + x1 + x2 + x3):
-                if diverged[b] < 0:
-                    diverged[b] = k
-                if stop:
-                    break
-                x0, x1, x2, x3 = xd[k + 1, 0], xd[k + 1, 1], xd[k + 1, 2], xd[k + 1, 3]
-        state[b, 0], state[b, 1], state[b, 2], state[b, 3] = x0, x1, x2, x3
-        iota[b, 0], iota[b, 1] = i1, i2
+    for b in prange(state.shape[0]):
+        _advance(
+            b, k0, k1, n, dt, h, substeps, xd, ddq, tau_d, plant, noise, period,
+            lim, box, error_box, ints, floats, ff, gains, scale, part, local,
+            state, iota, sse, peak, effort, corrective, left, saturated, stuck,
+            diverged, stop, keep, X, U, TF, ST,
+        )  # fmt: skip
+
+
+@njit(**_JIT)
+def run_serial(
+    k0, k1, n, dt, h, substeps,
+    xd, ddq, tau_d, plant,
+    noise, period, lim, box, error_box,
+    ints, floats, ff, gains, scale, part, local,
+    state, iota, sse, peak, effort, corrective, left, saturated, stuck, diverged,
+    stop, keep, X, U, TF, ST,
+):  # fmt: skip
+    """:func:`run` on one thread (a single arm, or a caller already parallel)."""
+    for b in range(state.shape[0]):
+        _advance(
+            b, k0, k1, n, dt, h, substeps, xd, ddq, tau_d, plant, noise, period,
+            lim, box, error_box, ints, floats, ff, gains, scale, part, local,
+            state, iota, sse, peak, effort, corrective, left, saturated, stuck,
+            diverged, stop, keep, X, U, TF, ST,
+        )  # fmt: skip
 
 
 # --------------------------------------------------------------------------
@@ -745,7 +783,7 @@ def execute(
     quiet = np.zeros((0, 1, 4))
     for k0 in range(0, n, CHUNK):
         k1 = min(n, k0 + CHUNK)
-        run(
+        (run if B > 1 else run_serial)(
             k0, k1, n, dt, dt / substeps, substeps,
             xd, ddq, tau_d, plant,
             quiet if draw is None else draw(k1 - k0), period, lim,
