@@ -397,7 +397,7 @@ def simulate_batch(
 def _result(
     sse, peak, effort, corrective, left, diverged, saturated, stuck, n, t, X, U
 ) -> BatchResult:
-    """The metrics of a batch run from its sums; a diverged arm's are inf."""
+    """Return the metrics of a batch run from its sums; a diverged arm's are inf."""
     rmse = np.sqrt(sse / n)
     rmse[diverged] = np.inf
     for a in (peak, effort, corrective):

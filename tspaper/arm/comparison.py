@@ -33,8 +33,9 @@ from .controllers import (
     unchecked_memberships,
 )
 from .friction import DEFAULT_FRICTION, Stribeck
+from .kernel import KernelLaw
 from .params import PAPER_PARAMS, RobotParams
-from .simulate import SensorNoise
+from .simulate import SensorNoise, kernel_law
 from .trajectory import DEFAULT_PATH, LPath
 
 __all__ = [
@@ -368,6 +369,16 @@ class Stack:
         for c, sl in zip(self.parts, self.slices):
             u[sl] = c(k, x[sl], ref, dt)
         return u
+
+    def kernel_law(self, ref, dt: float, size: int):
+        """Return the parts' kernel laws side by side, or None if a part has none."""
+        if size != self.size:
+            raise ValueError(f"the stack drives {self.size} arms, not {size}")
+        laws = [
+            kernel_law(c, ref, dt, sl.stop - sl.start)
+            for c, sl in zip(self.parts, self.slices)
+        ]
+        return None if any(law is None for law in laws) else KernelLaw.concatenate(laws)
 
     def split(self, result: BatchResult) -> list[BatchResult]:
         """Cut a batch result into one per part."""

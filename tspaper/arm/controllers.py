@@ -128,17 +128,23 @@ class PID:
         return u + _model_torque(self.compensation, k, x, self._ff, self.params)
 
     def kernel_law(self, ref, dt: float, size: int) -> KernelLaw:
-        """The law for the compiled kernel: u = base − K ξ on ``size`` arms.
+        """Return the law for the compiled kernel: u = base − K ξ on ``size`` arms.
 
         K = [[kI1, 0, kP1, 0, kD1, 0], [0, kI2, 0, kP2, 0, kD2]] on
         ξ = (ι, e, ė) with e = x − x_d: the same law, since this PID's error
         is q_d − q.
         """
-        kp, ki, kd = (np.broadcast_to(g, (size, 2)) for g in (self.kp, self.ki, self.kd))
+        kp, ki, kd = (
+            np.broadcast_to(g, (size, 2)) for g in (self.kp, self.ki, self.kd)
+        )
         K = np.zeros((size, 2, 6))
         for i in range(2):
             K[:, i, i], K[:, i, 2 + i], K[:, i, 4 + i] = ki[:, i], kp[:, i], kd[:, i]
-        ff = _feedforward(ref, self.params) if self.compensation == "feedforward" else None
+        ff = (
+            _feedforward(ref, self.params)
+            if self.compensation == "feedforward"
+            else None
+        )
         return KernelLaw.linear(
             K[0] if np.all(K == K[:1]) else K,
             size,
@@ -205,7 +211,7 @@ class ComputedTorque:
         return dynamics.inverse_dynamics(x[..., :2], x[..., 2:], v, self.params)
 
     def kernel_law(self, ref, dt: float, size: int) -> KernelLaw:
-        """The law for the compiled kernel, with k_P = ω², k_D = 2ω and k_I."""
+        """Return the law for the compiled kernel, with k_P = ω², k_D = 2ω and k_I."""
         w = np.asarray(self.omega, float)
         return KernelLaw.computed_torque(w**2, 2 * w, self.ki, size, self.params)
 
@@ -266,7 +272,7 @@ class PDCTracking:
         )
 
     def kernel_law(self, ref, dt: float, size: int) -> KernelLaw | None:
-        """The law for the compiled kernel, or None if the memberships have no kernel form.
+        """Return the law for the compiled kernel, or None if the memberships have none.
 
         The memberships must be a :class:`Memberships` whose model's premise
         function carries a ``kernel_premises`` description
@@ -402,15 +408,13 @@ class LQRTracking:
         )
 
     def kernel_law(self, ref, dt: float, size: int) -> KernelLaw:
-        """The law for the compiled kernel: the interpolated gains as a table (N, T, 2, 6).
+        """Return the law for the compiled kernel: the gains as a table (N, T, 2, 6).
 
         T = 1 for one schedule shared by every arm (nothing is repeated per arm).
         """
         self.prepare(ref)
         K = self._K.reshape((len(ref.t), -1) + self._K.shape[-2:])
-        return KernelLaw.table(
-            pad_xi(K), size, self.params, BASE_FEEDFORWARD, self._ff
-        )
+        return KernelLaw.table(pad_xi(K), size, self.params, BASE_FEEDFORWARD, self._ff)
 
 
 @dataclass(frozen=True)

@@ -255,7 +255,15 @@ def premises(kind, count, pc, e0, e1):
         q1 = xs0 + e0
         return c, z11, sine_slope(q1, xs0), sine_slope(q1 + q2, xs0 + xs1)
     # PREMISES_TRAPEZOID: (z11, z10 / w(z11)) of the angles themselves.
-    a1, a2, a3, z11lo, z11hi, base, z10hi = pc[0], pc[1], pc[2], pc[3], pc[4], pc[5], pc[6]
+    a1, a2, a3, z11lo, z11hi, base, z10hi = (
+        pc[0],
+        pc[1],
+        pc[2],
+        pc[3],
+        pc[4],
+        pc[5],
+        pc[6],
+    )
     c = math.cos(e1)
     z11 = _inverse_mass_determinant(c, a1, a2, a3)
     z10 = c * z11
@@ -295,7 +303,13 @@ def control(p, j, k, y0, y1, y2, y3, i1, i2, xd, ddq, ints, floats, ff, gains, s
     the reference, ``s`` the arm's gain scale (T-S laws).
     """
     kind = ints[p, _I_KIND]
-    a1, a2, a3, a4, a5 = floats[p, 0], floats[p, 1], floats[p, 2], floats[p, 3], floats[p, 4]
+    a1, a2, a3, a4, a5 = (
+        floats[p, 0],
+        floats[p, 1],
+        floats[p, 2],
+        floats[p, 3],
+        floats[p, 4],
+    )
     e0 = y0 - xd[k, 0]
     e1 = y1 - xd[k, 1]
     e2 = y2 - xd[k, 2]
@@ -593,12 +607,18 @@ class KernelLaw:
             floats[0, :7] = (*params.coefficients, params.k1, params.k2)
         if fuzzy:
             prem, bounds = fuzzy["premises"], np.asarray(fuzzy["bounds"], float)
-            ints[0, [_I_PKIND, _I_PCOUNT, _I_CLIP]] = prem.kind, prem.count, fuzzy["clip"]
+            ints[0, [_I_PKIND, _I_PCOUNT, _I_CLIP]] = (
+                prem.kind,
+                prem.count,
+                fuzzy["clip"],
+            )
             floats[0, _F_SHIFT : _F_SHIFT + 4] = fuzzy["shift"]
             floats[0, _F_BOUNDS : _F_BOUNDS + 2 * prem.count] = bounds.reshape(-1)
             floats[0, _F_PREM : _F_PREM + len(prem.constants)] = prem.constants
         ff = np.zeros((1, 1, 2)) if ff is None else np.asarray(ff, float)[None]
-        scale = np.broadcast_to(np.asarray(fuzzy.get("scale", 1.0), float).reshape(-1), (size,))
+        scale = np.broadcast_to(
+            np.asarray(fuzzy.get("scale", 1.0), float).reshape(-1), (size,)
+        )
         return KernelLaw(
             ints,
             floats,
@@ -622,13 +642,13 @@ class KernelLaw:
 
     @classmethod
     def linear(cls, K, size, params=None, base=BASE_NONE, ff=None) -> KernelLaw:
-        """u = base − K ξ, K of shape (2, 6) or (size, 2, 6)."""
+        """Return the law u = base − K ξ, K of shape (2, 6) or (size, 2, 6)."""
         g, arm = cls._per_arm(K, size, (2, 6))
         return cls._one(LINEAR, size, params, base, ff, g, arm, 0)
 
     @classmethod
     def table(cls, K, size, params=None, base=BASE_NONE, ff=None) -> KernelLaw:
-        """u = base − K[k] ξ, K of shape (N, T, 2, 6), T = 1 (shared) or size."""
+        """Return the law u = base − K[k] ξ, K of shape (N, T, 2, 6), T = 1 (shared) or size."""
         K = np.asarray(K, float)
         T = K.shape[1]
         if K.ndim != 4 or K.shape[2:] != (2, 6) or T not in (1, size):
@@ -640,7 +660,7 @@ class KernelLaw:
         cls, F, size, params, premises, bounds, *, clip, shift=None, scale=1.0,
         base=BASE_FEEDFORWARD, ff=None,
     ) -> KernelLaw:  # fmt: skip
-        """u = base − s Σ h_i(x − shift) F_i ξ, F of shape (r, 2, 6) or (size, r, 2, 6)."""
+        """Return the law u = base − s Σ h_i(x − shift) F_i ξ, F (r, 2, 6) or (size, r, 2, 6)."""
         F = np.asarray(F, float)
         r = F.shape[-3]
         if r != 2**premises.count:
@@ -657,7 +677,7 @@ class KernelLaw:
 
     @classmethod
     def computed_torque(cls, kp, kd, ki, size, params) -> KernelLaw:
-        """Computed torque with gains kp, kd, ki of shape (2,) or (size, 2)."""
+        """Return computed torque with gains kp, kd, ki of shape (2,) or (size, 2)."""
         g = np.concatenate(
             [np.broadcast_to(np.asarray(v, float), (size, 2)) for v in (kp, kd, ki)], 1
         )
@@ -667,7 +687,7 @@ class KernelLaw:
 
     @staticmethod
     def concatenate(laws) -> KernelLaw:
-        """Stack laws: the arms of ``laws[0]`` first, then those of ``laws[1]``, …"""
+        """Stack laws: the arms of ``laws[0]`` first, then those of ``laws[1]``, and so on."""
         laws = list(laws)
         n = max(law.ff.shape[1] for law in laws)
         ints, ffs, parts, goff, foff, poff = [], [], [], 0, 0, 0
@@ -705,7 +725,6 @@ def pad_xi(K: NDArray) -> NDArray:
     return np.concatenate([np.zeros(K.shape[:-1] + (2,)), K], -1)
 
 
-
 @dataclass(frozen=True)
 class Outcome:
     """Per-arm sums of a kernel run (:func:`execute`); trajectories if kept."""
@@ -729,7 +748,7 @@ CHUNK = 512
 
 
 def _box(region) -> NDArray:
-    """A Region's box with the slack of ``Region.contains`` (±inf for none)."""
+    """Return a Region's box with the slack of ``Region.contains`` (±inf for none)."""
     if region is None:
         return np.array([[-np.inf, np.inf]] * 4)
     box = np.asarray(region.box, float)
@@ -799,7 +818,7 @@ def execute(
 
 
 def plant_rows(coefficients, k1, k2, friction) -> NDArray:
-    """The (B, 11) plant array of :func:`run` from (B,) columns (or scalars)."""
+    """Return the (B, 11) plant array of :func:`run` from (B,) columns (or scalars)."""
     ts, tc, vs, band = friction
     cols = (*coefficients, k1, k2, ts, tc, vs, band)
     B = max(np.size(c) for c in cols)

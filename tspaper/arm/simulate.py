@@ -266,7 +266,7 @@ def _step(x, tau1, tau2, friction, p, h):
 
 
 def kernel_law(controller, ref, dt: float, size: int):
-    """The controller's :class:`~tspaper.arm.kernel.KernelLaw`, or None (Python loop)."""
+    """Return the controller's :class:`~tspaper.arm.kernel.KernelLaw`, or None (Python loop)."""
     make = getattr(controller, "kernel_law", None)
     return None if make is None else make(ref, dt, size)
 
@@ -323,7 +323,6 @@ def simulate(
     t = np.arange(n) * dt
     ref = path.reference(t, params)
     xd = ref.x
-    h = dt / substeps
     tau_d = dynamics.inverse_dynamics(ref.q, ref.dq, ref.ddq, params)
     name = getattr(controller, "name", "controller")
     law = kernel_law(controller, ref, dt, 1)
@@ -351,7 +350,12 @@ def simulate(
                 f"{name}: state became non-finite at t = {t[out.diverged[0]]:.3f} s "
                 "(unstable closed loop)"
             )
-        X, U, TF, ST = out.x[:, 0], out.u[:, 0], out.friction[:, 0], out.stuck_flags[:, 0]
+        X, U, TF, ST = (
+            out.x[:, 0],
+            out.u[:, 0],
+            out.friction[:, 0],
+            out.stuck_flags[:, 0],
+        )
     else:
         X, U, TF, ST = _python_loop(
             controller, ref, dt, substeps, params, friction, torque_limit, noise
@@ -379,7 +383,7 @@ def simulate(
 
 
 def _python_loop(controller, ref, dt, substeps, params, friction, torque_limit, noise):
-    """The sampled-data loop in Python, for controllers without a kernel law."""
+    """Run the sampled-data loop in Python, for controllers without a kernel law."""
     xd = ref.x
     n = len(xd)
     h = dt / substeps

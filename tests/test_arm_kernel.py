@@ -1,0 +1,329 @@
+"""The compiled kernel against the numpy paths, the sympy derivation and itself.
+
+"Bit for bit" means ``np.array_equal``: the kernel does the same IEEE
+operations in the same order as the numpy code. Where the order of a sum
+differs (the blend Σ h_i F_i and K e are einsum reductions in numpy), the
+tolerance is 1e-12 relative, stated at the test.
+"""
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from tspaper.arm import PAPER_PARAMS as P
+from tspaper.arm import batch, controllers, dynamics, kernel, models, simulate
+from tspaper.arm import comparison as cmp
+from tspaper.arm.friction import DEFAULT_FRICTION, Stribeck
+from tspaper.arm.trajectory import LPath
+from tspaper.paper import audit
+
+pytestmark = pytest.mark.filterwarnings("ignore:Solution may be inaccurate:UserWarning")
+
+SHORT = LPath(t_rest=0.1, t_segment=0.3)  # 1.0 s: rests, stick and slip included
+TINY = LPath(t_rest=0.02, t_segment=0.04)  # for the run without the compiler
+NOISE = simulate.SensorNoise(sigma=(1e-4, 1e-4, 1e-2, 1e-2), seed=3)
+EXACT = {"pid", "pid+G", "pid+FF", "ct", "lqr"}  # the same operations in order
+
+
+class Plain:
+    """A controller without a kernel law: the simulators' Python loops run it."""
+
+    def __init__(self, controller):
+        self.controller = controller
+        self.name = getattr(controller, "name", "plain")
+
+    def prepare(self, ref):
+        self.controller.prepare(ref)
+
+    def __call__(self, k, x, ref, dt):
+        return self.controller(k, x, ref, dt)
+
+
+@pytest.fixture(scope="module")
+def setup():
+    return cmp.Setup(path=SHORT)
+
+
+def _c7(p):
+    return (*p.coefficients, p.k1, p.k2)
+
+
+def _states(rng, n):
+    x = rng.uniform([-np.pi, -np.pi, -5, -5], [np.pi, np.pi, 5, 5], (n, 4))
+    return x, rng.uniform(-40, 40, (n, 2))
+
+
+def test_kernel_accelerations_equal_the_numpy_ones_bit_for_bit(rng):
+    x, tau = _states(rng, 500)
+    want = dynamics.forward_dynamics(x, tau, P)[:, 2:]
+    got = np.array([kernel.accelerations(*xi, *ti, _c7(P)) for xi, ti in zip(x, tau)])
+    assert np.array_equal(got, want)
+
+
+def test_kernel_rk4_step_equals_the_numpy_step_bit_for_bit(rng):
+    x, tau = _states(rng, 300)
+    h = 5e-4
+    want = simulate.rk4_step(
+        tuple(x.T), tau[:, 0], tau[:, 1], h, P.coefficients, P.k1, P.k2,
+        dynamics.NUMPY_BACKEND,
+    )  # fmt: skip
+    got = []
+    for xi, ti in zip(x, tau):
+        conf = kernel.configuration_terms(xi[0], xi[1], *P.coefficients)
+        got.append(kernel.rk4_step(*xi, *ti, h, _c7(P), conf))
+    assert np.array_equal(np.array(got), np.stack(want, -1))
+
+
+def test_kernel_friction_equals_the_scalar_and_the_batched_friction_bit_for_bit():
+    rng = np.random.default_rng(0)
+    fr = [Stribeck(tau_s=ts, tau_c=0.7 * ts, v_s=0.05) for ts in rng.uniform(0, 3, 400)]
+    fr[:20] = [Stribeck(tau_s=0.0, tau_c=0.0)] * 20  # inactive friction too
+    arms = batch.ArmBatch.of(P, fr)
+    dq = rng.choice([0.0, 5e-4, -5e-4, 2e-3, -0.1, 0.3], size=(400, 2))
+    net = rng.normal(0, 2.5, size=(400, 2))
+    inv = (0.5, -0.4, 1.6)
+    vec = batch.stribeck_batch(*dq.T, *net.T, *inv, arms)
+    for j, f in enumerate(fr):
+        got = kernel.stribeck(*dq[j], *net[j], *inv, f.tau_s, f.tau_c, f.v_s, f.v_stick)
+        scalar = f.torques(*dq[j], *net[j], inv)
+        assert got[:2] == scalar[:2] == (vec[0][j], vec[1][j])
+        assert got[2:] == scalar[2:] == (vec[2][j], vec[3][j])
+    assert vec[2].any() and (~vec[2]).any()  # both regimes were exercised
+
+
+@pytest.mark.symbolic
+def test_kernel_equations_are_the_sympy_derivation_at_random_states(rng):
+    import sympy as sp
+
+    from tspaper.arm import symbolic
+
+    S, model = symbolic.SYMBOLS, symbolic.derive()
+    values = {
+        getattr(S, n): getattr(P, n) for n in "m1 m2 L1 L2 r1 r2 I1 I2 k1 k2 g".split()
+    }
+    state = (S.q1, S.q2, S.dq1, S.dq2)
+    M, h, G = (sp.lambdify(state, e.subs(values)) for e in (model.M, model.h, model.G))
+    for x in rng.uniform(-4, 4, (50, 4)):
+        conf = kernel.configuration_terms(x[0], x[1], *P.coefficients)
+        h1, h2, m11, m12, m22 = kernel.bias_from(conf, x[2], x[3], P.k1, P.k2)
+        cq = np.array([h1, h2]) - np.array([P.k1 * x[2], P.k2 * x[3]]) - conf[1:3]
+        # Rounding only: the sympy expressions are evaluated in another order.
+        np.testing.assert_allclose([[m11, m12], [m12, m22]], M(*x), rtol=1e-13)
+        np.testing.assert_allclose(conf[1:3], np.ravel(G(*x)), rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(cq, np.ravel(h(*x)), rtol=1e-12, atol=1e-12)
+
+
+def test_noise_blocks_are_the_same_numbers_as_the_stream():
+    draw, block = NOISE.stream(3), NOISE.blocks(3)
+    want = np.stack([draw() for _ in range(7)])
+    got = np.concatenate([block(4), block(3)])
+    assert np.array_equal(got, want)
+
+
+def _models():
+    from tspaper.arm import designs
+
+    new, track = designs.path_design(P, SHORT), designs.tracking_design(P)
+    return {
+        "gravity": (new.model, True, new.set_point),
+        "trapezoid": (track.model, False, None),
+    }
+
+
+@pytest.mark.parametrize("name", ["gravity", "trapezoid"])
+def test_kernel_memberships_equal_the_models_memberships(name, rng):
+    model, clip, shift = _models()[name]
+    prem = models.kernel_premises(model)
+    F = rng.normal(size=(model.rules, 2, 6))
+    law = kernel.KernelLaw.fuzzy(F, 1, P, prem, model.bounds, clip=clip, shift=shift)
+    x = rng.uniform([-3, -3, -4, -4], [3, 3, 4, 4], (200, 4))
+    if not clip:  # the numpy memberships raise outside the bounds
+        x = x[np.all(np.abs(model.premises(x)) < 1e6, 1)]
+    h = controllers.Memberships(model, clip)(x - (0 if shift is None else shift))
+    want = np.einsum("br,rk->bk", h, F.reshape(len(F), -1))
+    got = np.array(
+        [
+            kernel._blend(0, 0, xi[0], xi[1], law.ints, law.floats, law.gains, 1.0)
+            for xi in x
+        ]
+    )
+    # 1e-12: the sum over the rules runs in another order than einsum's.
+    np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12)
+
+
+def _run_both(controller_of, arms, **options):
+    a = batch.simulate_batch(controller_of(), arms, keep=True, **options)
+    b = batch.simulate_batch(Plain(controller_of()), arms, keep=True, **options)
+    return a, b
+
+
+@pytest.mark.parametrize("family", list(cmp.FAMILIES))
+def test_every_family_in_the_kernel_equals_the_numpy_loop(family, setup):
+    fam = cmp.FAMILIES[family]
+    knob = np.array(fam.grid[:2])
+    arms = batch.ArmBatch.of(P, DEFAULT_FRICTION, size=2)
+    a, b = _run_both(
+        lambda: fam.build(setup, knob),
+        arms,
+        path=SHORT,
+        substeps=2,
+        noise=setup.noise,
+        torque_limit=setup.torque_limit,
+        region=setup.certified_region,
+    )
+    for f in ("rmse", "effort", "corrective_effort", "peak_torque", "x", "u"):
+        if family in EXACT:
+            assert np.array_equal(getattr(a, f), getattr(b, f)), f
+        else:  # T-S: the blend's sums run in another order (1e-12 relative)
+            np.testing.assert_allclose(
+                getattr(a, f), getattr(b, f), rtol=1e-12, atol=1e-12
+            )
+    for f in ("left_region", "saturated", "diverged", "stuck"):
+        assert np.array_equal(getattr(a, f), getattr(b, f)), f
+
+
+@pytest.mark.parametrize("name", ["pid", "ts", "ct"])
+def test_a_single_run_is_the_batch_of_one_bit_for_bit(name):
+    make = audit.standard_controllers(P)[name]
+    one = simulate.simulate(make(), path=SHORT, noise=NOISE, substeps=2)
+    many = batch.simulate_batch(
+        make(), batch.ArmBatch.of(P, size=2), path=SHORT, noise=NOISE,
+        noise_period=1, substeps=2, keep=True,
+    )  # fmt: skip
+    for j in range(2):
+        assert np.array_equal(many.x[:, j], one.x)
+        assert np.array_equal(many.u[:, j], one.u)
+
+
+def test_the_single_run_python_loop_equals_the_kernel_bit_for_bit():
+    pid = audit.standard_controllers(P)["pid"]
+    a = simulate.simulate(pid(), path=SHORT, noise=NOISE, torque_limit=(60, 10))
+    b = simulate.simulate(Plain(pid()), path=SHORT, noise=NOISE, torque_limit=(60, 10))
+    for f in ("x", "u", "friction", "stuck"):
+        assert np.array_equal(getattr(a, f), getattr(b, f)), f
+    assert a.rmse == b.rmse
+
+
+def test_a_plain_callable_controller_runs_in_the_python_loops():
+    def hold(k, x, ref, dt):
+        return dynamics.gravity_torque(x[..., :2], P)
+
+    hold.prepare = lambda ref: None
+    one = simulate.simulate(hold, path=SHORT)
+    many = batch.simulate_batch(hold, batch.ArmBatch.of(P, size=2), path=SHORT)
+    assert np.isfinite(one.rmse["q1"]) and one.name == "controller"
+    np.testing.assert_allclose(many.rmse[:, 0], one.rmse["q1"], rtol=1e-12)
+
+
+def test_a_diverging_arm_is_flagged_and_the_single_run_raises():
+    bad = controllers.PID(np.array([[-500.0, -500.0], [50.0, 50.0]]), 0.0, 0.0)
+    res = batch.simulate_batch(bad, batch.ArmBatch.of(P, size=2), path=SHORT)
+    assert res.diverged.tolist() == [True, False]
+    assert np.isinf(res.rmse[0]).all() and res.left_region[0]
+    alone = batch.simulate_batch(
+        controllers.PID(50.0, 0.0, 0.0), batch.ArmBatch.of(P, size=1), path=SHORT
+    )
+    assert np.array_equal(res.rmse[1], alone.rmse[0])
+    with pytest.raises(RuntimeError, match="non-finite"):
+        simulate.simulate(controllers.PID(-500.0, 0.0, 0.0), path=SHORT)
+
+
+def _integral_laws(setup):
+    rng = np.random.default_rng(5)
+    d = setup.new
+    F6 = np.concatenate([rng.normal(0, 5, (d.F.shape[0], 2, 2)), d.F], -1)
+    times, K = cmp._lqr_gains(P, SHORT, 10.0)
+    K6 = np.concatenate([np.full(K.shape[:-1] + (2,), 30.0), K], -1)
+    return {
+        "pdc-xi": lambda: controllers.PDCTracking(
+            P, F6, controllers.clipped_memberships(d.model), set_point=d.set_point
+        ),
+        "lqi": lambda: controllers.LQRTracking(P, times, K6),
+        "ct-pid": lambda: controllers.ComputedTorque(P, omega=12.0, ki=400.0),
+    }
+
+
+@pytest.mark.parametrize("name", ["pdc-xi", "lqi", "ct-pid"])
+def test_integral_laws_in_numpy_and_in_the_kernel_agree(name, setup):
+    make = _integral_laws(setup)[name]
+    a, b = _run_both(make, batch.ArmBatch.of(P, size=1), path=SHORT, noise=NOISE)
+    # Bit for bit for the table and computed-torque laws; 1e-12 for the T-S blend.
+    rtol = 1e-12 if name == "pdc-xi" else 0.0
+    np.testing.assert_allclose(a.x, b.x, rtol=rtol, atol=rtol)
+    np.testing.assert_allclose(a.u, b.u, rtol=rtol, atol=rtol)
+    one = simulate.simulate(Plain(make()), path=SHORT, noise=NOISE)
+    np.testing.assert_allclose(one.x, b.x[:, 0], rtol=1e-12, atol=1e-12)
+
+
+def test_the_integral_changes_the_law():
+    ct0 = simulate.simulate(controllers.ComputedTorque(P, omega=12.0), path=SHORT)
+    ct1 = simulate.simulate(
+        controllers.ComputedTorque(P, omega=12.0, ki=400.0), path=SHORT
+    )
+    assert ct0.rmse["q1"] != ct1.rmse["q1"]
+
+
+def test_a_stack_law_is_its_parts_side_by_side(setup):
+    parts = [
+        cmp.FAMILIES[n].build(setup, np.array([1.0, 2.0])) for n in ("pid", "ts-old")
+    ]
+    parts.append(cmp.FAMILIES["ct"].build(setup, np.array([10.0])))
+    stack = cmp.Stack([(parts[0], 2), (parts[1], 2), (parts[2], 1)])
+    res = stack.split(
+        batch.simulate_batch(
+            stack, batch.ArmBatch.of(P, size=5), path=SHORT, noise=NOISE, noise_period=1
+        )
+    )
+    for part, sub, n in zip(parts, res, (2, 2, 1)):
+        alone = batch.simulate_batch(
+            part, batch.ArmBatch.of(P, size=n), path=SHORT, noise=NOISE, noise_period=1
+        )
+        assert np.array_equal(sub.rmse, alone.rmse)
+
+
+def test_a_shared_lqr_schedule_is_not_repeated_per_arm(setup):
+    lqr = cmp.FAMILIES["lqr"].build(setup, np.array([10.0]))
+    ref = SHORT.reference(np.arange(1001) / 1000.0, P)
+    law = lqr.kernel_law(ref, 1e-3, 500)
+    assert law.gains.size == len(ref.t) * 12
+
+
+_NO_JIT = """
+import json, numpy as np
+from tspaper.arm import PAPER_PARAMS as P, batch, simulate, kernel, comparison as cmp
+from tspaper.arm.trajectory import LPath
+from tspaper.paper import audit
+assert not hasattr(kernel.run, "py_func"), "the compiler is on"
+path = LPath(t_rest=0.02, t_segment=0.04)
+setup = cmp.Setup(path=path)
+out = {}
+for name in ("pid+FF", "ct", "lqr", "ts-old"):
+    c = cmp.FAMILIES[name].build(setup, np.array([cmp.FAMILIES[name].grid[3]] * 2))
+    r = batch.simulate_batch(c, batch.ArmBatch.of(P, size=2), path=path, substeps=2,
+                             noise=setup.noise, torque_limit=setup.torque_limit)
+    out[name] = r.rmse.tolist()
+print(json.dumps(out))
+"""
+
+
+def test_the_kernel_runs_unchanged_without_the_compiler():
+    env = dict(os.environ, NUMBA_DISABLE_JIT="1")
+    done = subprocess.run(
+        [sys.executable, "-c", _NO_JIT], env=env, capture_output=True, text=True,
+        timeout=600, check=True,
+    )  # fmt: skip
+    plain = json.loads(done.stdout.strip().splitlines()[-1])
+    setup = cmp.Setup(path=TINY)
+    for name, rmse in plain.items():
+        c = cmp.FAMILIES[name].build(setup, np.array([cmp.FAMILIES[name].grid[3]] * 2))
+        r = batch.simulate_batch(
+            c, batch.ArmBatch.of(P, size=2), path=TINY, substeps=2,
+            noise=setup.noise, torque_limit=setup.torque_limit,
+        )  # fmt: skip
+        # The same IEEE operations compiled or interpreted: equal (JSON keeps
+        # every digit of a float).
+        assert r.rmse.tolist() == rmse, name
