@@ -165,17 +165,17 @@ def test_fair_comparison_picks_the_best_point_within_the_budget(setup):
     assert set(summary["families"]) == set(cmp.FAMILIES)
 
 
-@pytest.mark.slow  # a pool of two processes, then the same runs in one
-def test_monte_carlo_is_the_same_in_one_or_two_processes(setup):
+def test_monte_carlo_runs_every_family_on_the_sample_per_condition(setup):
     sample = cmp.sample_arms(6, seed=1)
     knob = {"pid+FF": 10.0, "ts-old": 1.0}
     cond = {"1 kHz": (1000.0, True), "250 Hz": (250.0, False)}
-    a = cmp.monte_carlo(setup, knob, sample, cond, processes=2)
-    b = cmp.monte_carlo(setup, knob, sample, cond, processes=1)
-    for c in cond:
+    mc = cmp.monte_carlo(setup, knob, sample, cond)
+    for c, (rate, saturate) in cond.items():
+        lim = setup.torque_limit if saturate else None
+        want = cmp.run_families(setup, knob, sample.arms, rate=rate, torque_limit=lim)
         for n in knob:
-            np.testing.assert_array_equal(a[c][n].rmse, b[c][n].rmse)
-    s = cmp.monte_carlo_summary(a)
+            np.testing.assert_array_equal(mc[c][n].rmse, want[n].rmse)
+    s = cmp.monte_carlo_summary(mc)
     assert s["1 kHz"]["pid+FF"]["runs"] == 6
     assert 0.0 <= s["250 Hz"]["ts-old"]["within_tolerance"] <= 1.0
 

@@ -689,48 +689,24 @@ def monte_carlo(
     knob: Mapping[str, float],
     sample: ArmSample,
     conditions: Mapping[str, tuple] = CONDITIONS,
-    processes: int = 2,
 ) -> dict[str, dict[str, BatchResult]]:
     """Every family at its operating point on every arm of the sample, per condition.
 
     Returns ``{condition: {family: BatchResult}}``; the same arms and the
-    same noise in every run. The conditions run in ``processes`` forked
-    worker processes (serially when 1, or where ``fork`` is not available);
-    the results do not depend on it.
+    same noise in every run. Each condition is one stacked batch
+    (:func:`run_families`) whose arms the compiled kernel spreads over
+    numba's threads (``NUMBA_NUM_THREADS``, by default one per core).
     """
-    import multiprocessing as mp
-
-    # Solve the designs once, before any fork, so that the workers inherit them.
-    for name in knob:
-        FAMILIES[name].build(setup, np.atleast_1d(knob[name]))
-    _JOBS[:] = [
-        (setup, dict(knob), sample.arms, rate, saturate)
-        for rate, saturate in conditions.values()
-    ]
-    try:
-        if processes > 1 and "fork" in mp.get_all_start_methods() and len(_JOBS) > 1:
-            with mp.get_context("fork").Pool(min(processes, len(_JOBS))) as pool:
-                results = pool.map(_condition, range(len(_JOBS)))
-        else:
-            results = [_condition(i) for i in range(len(_JOBS))]
-    finally:
-        _JOBS.clear()
-    return dict(zip(conditions, results))
-
-
-#: The jobs of the running :func:`monte_carlo`, inherited by forked workers.
-_JOBS: list = []
-
-
-def _condition(i: int) -> dict[str, BatchResult]:
-    setup, knob, arms, rate, saturate = _JOBS[i]
-    return run_families(
-        setup,
-        knob,
-        arms,
-        rate=rate,
-        torque_limit=setup.torque_limit if saturate else None,
-    )
+    return {
+        cond: run_families(
+            setup,
+            knob,
+            sample.arms,
+            rate=rate,
+            torque_limit=setup.torque_limit if saturate else None,
+        )
+        for cond, (rate, saturate) in conditions.items()
+    }
 
 
 def fair_summary(fc: FairComparison) -> dict:
