@@ -10,10 +10,12 @@ the paper's own 8-rule model and eq. (21) are audited in
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
+from ..ts.augment import augment_matrices
 from ..ts.reduction import (
     ReducedModel,
     attach_frozen_uncertainty,
@@ -40,6 +42,10 @@ __all__ = [
     "gravity_model",
     "descriptor_model",
     "PAPER_KEPT",
+    "TrackingErrorModel",
+    "tracking_error_model",
+    "TRACKING_ERROR_REGION",
+    "TRACKING_PREMISES",
 ]
 
 #: The premises the paper keeps (section 4); the other eight are frozen.
@@ -391,4 +397,327 @@ def descriptor_model(params, region: Region, set_point: ArrayLike | None = None)
         e_model.memberships,
         region,
         unc,
+    )
+
+
+# --------------------------------------------------------------------------
+# The tracking-error model
+# --------------------------------------------------------------------------
+#: The error region of the tracking model: |e_i| <= 0.1 rad, |ė_i| <= 0.5 rad/s.
+TRACKING_ERROR_REGION = Region.symmetric([0.1, 0.1, 0.5, 0.5], name="tracking error")
+#: The premises the tracking model's memberships read, for a simulation kernel:
+#: (cos q2, z11 = 1/det M(q2)) at the measured q2, with product memberships.
+TRACKING_PREMISES = ("cos q2", "z11")
+
+
+@dataclass(frozen=True, kw_only=True)
+class TrackingErrorModel(SectorModel):
+    """A T-S model of the arm's tracking-error dynamics (:func:`tracking_error_model`).
+
+    The state is ξ = (∫e1, ∫e2, e1, e2, ė1, ė2) (``integral=True``) or
+    ξ = (e1, e2, ė1, ė2), with e = q − q_d; the input is the feedback v of
+    u = τ_d + G(q) − G(q_d) + v. Unlike other models, :meth:`memberships`
+    and :attr:`premises` take the MEASURED arm state x = (q1, q2, q̇1, q̇2)
+    (..., 4), not ξ: the premises (cos q2, z11) are those of the measured
+    q2 = q_d2 + e2, with the product memberships of
+    :class:`~tspaper.ts.sector.SectorModel` over :attr:`bounds`.
+
+    Attributes
+    ----------
+    params : RobotParams
+    path : LPath
+    integral : bool
+    error_region : Region
+        The box of (e, ė) where the model and its uncertainty hold.
+    limits : ndarray (n,)
+        Half-widths of that box on ξ; inf for the integral states, which
+        the model does not depend on.
+    reference : ReferenceBounds
+        Proven bounds of q_d, q̇_d, q̈_d over the path.
+    inverse_mass_bound : ndarray (2, 2)
+        Entry-wise bound of |M(q)⁻¹| over the q2 range.
+    mismatch_bound : ndarray (2, 3)
+        Entry-wise bound b of |D| (the mismatch ë − M⁻¹(v − K ė) = D (e2, ė1, ė2)).
+    kernel_premises : tuple
+        ``("mass", ("cos q2", "z11"), bounds)``: what a simulation kernel
+        computes for the memberships, from the measured q2.
+    """
+
+    params: object
+    path: object
+    integral: bool
+    error_region: Region
+    limits: NDArray
+    reference: object
+    inverse_mass_bound: NDArray
+    mismatch_bound: NDArray
+    kernel_premises: tuple
+
+    @property
+    def offset(self) -> int:
+        """Index of e1 in ξ: 2 with the integral states, 0 without."""
+        return 2 if self.integral else 0
+
+    def premises_of_q2(self, q2: ArrayLike) -> NDArray:
+        """(cos q2, z11) at the measured q2, shape (..., 2)."""
+        c = np.cos(np.asarray(q2, float))
+        z11 = dynamics.inverse_mass_determinant(c, self.params.coefficients)
+        return np.stack([c, z11], -1)
+
+    def inverse_mass(self, q2: ArrayLike) -> NDArray:
+        """M(q)⁻¹ at q2, shape (..., 2, 2)."""
+        q2 = np.asarray(q2, float)
+        return np.linalg.inv(
+            dynamics.mass_matrix(np.stack([np.zeros_like(q2), q2], -1), self.params)
+        )
+
+    def mismatch_matrix(self, xi: ArrayLike, qd, dqd, ddqd) -> NDArray:
+        """The exact D(ξ, t) (..., 2, 3) with ë = M(q)⁻¹(v − K ė) + D (e2, ė1, ė2).
+
+        See :func:`tracking_error_model` for its derivation.
+        """
+        xi = np.asarray(xi, float)
+        qd, dqd, ddqd = (np.asarray(v, float) for v in (qd, dqd, ddqd))
+        o = self.offset
+        e2, de = xi[..., o + 1], xi[..., o + 2 : o + 4]
+        a2 = lumped_coefficients(self.params)[1]
+        q2d = qd[..., 1]
+        q2 = q2d + e2
+        w = dqd + de  # measured rates
+        sig_c = -np.sin((q2 + q2d) / 2) * np.sinc(e2 / (2 * np.pi))
+        sig_s = dynamics.sine_slope(q2, q2d)
+        sd = np.sin(q2d)
+        c1 = -(2 * w[..., 0] * w[..., 1] + w[..., 1] ** 2)
+        zero = np.zeros_like(e2 + sd)
+        Wm = a2 * np.stack(
+            [
+                np.stack(
+                    np.broadcast_arrays(
+                        sig_c * (2 * ddqd[..., 0] + ddqd[..., 1]) + sig_s * c1,
+                        -2 * sd * w[..., 1],
+                        -sd * (2 * dqd[..., 0] + dqd[..., 1] + w[..., 1]),
+                    ),
+                    -1,
+                ),
+                np.stack(
+                    np.broadcast_arrays(
+                        sig_c * ddqd[..., 0] + sig_s * w[..., 0] ** 2,
+                        sd * (dqd[..., 0] + w[..., 0]),
+                        zero,
+                    ),
+                    -1,
+                ),
+            ],
+            -2,
+        )
+        return -self.inverse_mass(q2) @ Wm
+
+    def split(self, s: ArrayLike) -> tuple:
+        """Split s = (ξ, q_d, q̇_d, q̇̇_d) (..., n + 6) into its four parts."""
+        s = np.asarray(s, float)
+        n = self.states
+        return s[..., :n], s[..., n : n + 2], s[..., n + 2 : n + 4], s[..., n + 4 :]
+
+    def exact_matrices(self, s: ArrayLike) -> tuple[NDArray, NDArray]:
+        """The true (A, B) with ξ' = A ξ + B v, at s = (ξ, q_d, q̇_d, q̈_d) (..., n + 6).
+
+        A is the nominal A(q2) plus the mismatch D in the ë rows; the form
+        :func:`tspaper.ts.lmi.frozen_check` takes (``exact``).
+        """
+        xi, qd, dqd, ddqd = self.split(s)
+        o = self.offset
+        x = np.concatenate([qd + xi[..., o : o + 2], dqd + xi[..., o + 2 : o + 4]], -1)
+        A, B = self.nominal_matrices(self.premises(x))
+        A = A.copy()
+        A[..., o + 2 :, [o + 1, o + 2, o + 3]] += self.mismatch_matrix(
+            xi, qd, dqd, ddqd
+        )
+        return A, B
+
+    def extended_memberships(self, s: ArrayLike) -> NDArray:
+        """Memberships at s = (ξ, q_d, q̇_d, q̈_d): those of the measured q2 = q_d2 + e2."""
+        xi, qd, _, _ = self.split(s)
+        q2 = qd[..., 1] + xi[..., self.offset + 1]
+        return self.memberships_from_premises(self.premises_of_q2(q2))
+
+    def nominal_matrices(self, z: ArrayLike) -> tuple[NDArray, NDArray]:
+        """(A(z), B(z)) of the nominal part at premises z = (cos q2, z11), batched."""
+        return _tracking_matrices(self.params, self.integral)(z)
+
+    def in_region(self, xi: ArrayLike) -> NDArray:
+        """Boolean mask: (e, ė) of ξ inside :attr:`error_region`."""
+        xi = np.asarray(xi, float)
+        return self.error_region.contains(xi[..., self.offset :])
+
+
+def _tracking_matrices(params, integral: bool):
+    """z = (cos q2, z11) -> (A, B) of ξ' = A ξ + B v without the mismatch."""
+    a1, a2, a3, _, _ = lumped_coefficients(params)
+    K = np.diag([params.k1, params.k2])
+
+    def matrices(z):
+        z = np.asarray(z, float)
+        c, z11 = z[..., 0], z[..., 1]
+        z10 = c * z11
+        minv = np.stack(
+            [
+                np.stack([a3 * z11, -a3 * z11 - a2 * z10], -1),
+                np.stack([-a3 * z11 - a2 * z10, a1 * z11 + 2 * a2 * z10], -1),
+            ],
+            -2,
+        )
+        A = np.zeros(z.shape[:-1] + (4, 4))
+        A[..., 0, 2] = A[..., 1, 3] = 1.0
+        A[..., 2:, 2:] = -minv @ K
+        B = np.zeros(z.shape[:-1] + (4, 2))
+        B[..., 2:, :] = minv
+        if integral:
+            return augment_matrices(A, B, np.eye(4)[:2])
+        return A, B
+
+    return matrices
+
+
+def tracking_error_model(
+    params=PAPER_PARAMS,
+    path=None,
+    region: Region = TRACKING_ERROR_REGION,
+    integral: bool = True,
+) -> TrackingErrorModel:
+    """Return a 4-rule T-S model of the tracking error along ``path``, with proven mismatch.
+
+    **Dynamics.** With e = q − q_d and u = τ_d + G(q) − G(q_d) + v, where
+    τ_d = M(q_d) q̈_d + C(q_d, q̇_d) q̇_d + K q̇_d + G(q_d) is the inverse
+    dynamics of the reference, the arm's equation of motion gives
+
+    .. math::
+
+        M(q)\\,\\ddot e = v - K\\dot e - [M(q) - M(q_d)]\\,\\ddot q_d
+        - [C(q,\\dot q)\\dot q - C(q_d,\\dot q_d)\\dot q_d].
+
+    **Nominal part.** ë = M(q)⁻¹ (v − K ė), with M(q)⁻¹ = z11 adj M(cos q2)
+    affine in z11 and z10 = z11 cos q2; A and B are therefore multi-affine in
+    the premises (cos q2, z11) of the measured q2, and the 4 rules represent
+    this part exactly. With ``integral`` the state is augmented by ∫e
+    (:func:`tspaper.ts.augment_integral`), ξ = (∫e, e, ė).
+
+    **Mismatch.** The bracketed terms vanish at e = 0. With
+    cos q2 − cos q_d2 = σ_c e2, sin q2 − sin q_d2 = σ_s e2 (mean value
+    theorem: |σ_c| <= max |sin|, |σ_s| <= max |cos| over the q2 range),
+    C(q, q̇) q̇ = a2 sin q2 (−(2 q̇1 q̇2 + q̇2²), q̇1²) and q̇ = q̇_d + ė,
+
+    .. math::
+
+        w = W(\\xi, t) (e_2, \\dot e_1, \\dot e_2)^T,\\quad
+        W = a_2 \\begin{bmatrix}
+        \\sigma_c(2\\ddot q_{d1} + \\ddot q_{d2}) - \\sigma_s(2\\dot q_1\\dot q_2 + \\dot q_2^2)
+        & -2 s_d \\dot q_2 & -s_d(2\\dot q_{d1} + \\dot q_{d2} + \\dot q_2) \\\\
+        \\sigma_c \\ddot q_{d1} + \\sigma_s \\dot q_1^2 & s_d(\\dot q_{d1} + \\dot q_1) & 0
+        \\end{bmatrix},
+
+    s_d = sin q_d2, and ë − M⁻¹(v − K ė) = D (e2, ė1, ė2) with D = −M(q)⁻¹ W.
+    Entry by entry |D| <= |M⁻¹|‾ |W|‾ = b, where |W|‾ replaces every factor
+    by its bound (|q̇_i| <= max|q̇_di| + ē_vi, |q̈_di| <= max|q̈_di|, the
+    proven path bounds of :func:`tspaper.arm.trajectory.reference_bounds`)
+    and |M⁻¹|‾ bounds z11 |adj M| over the cos q2 range
+    (z11 = 1/(a3(a1 − a3) − a2² cos² q2) is largest at the largest cos² q2).
+    Each non-zero b_ij is a channel of the norm-bounded uncertainty
+    H Δ W_ξ: H = b_ij e_(ë_i), W_ξ = the row picking state j, δ = D_ij/b_ij.
+    The bound is proven for every ξ with (e, ė) in ``region`` and every
+    instant of the path; it is also checked at sampled states (tests).
+
+    **Premise bounds.** cos q2 over q2 ∈ [min q_d2 − ē2, max q_d2 + ē2]
+    (exact range), z11 from cos² q2 likewise.
+
+    Parameters
+    ----------
+    params : RobotParams
+    path : LPath, optional
+        :data:`tspaper.arm.trajectory.DEFAULT_PATH` by default.
+    region : Region
+        Centred box of (e1, e2, ė1, ė2) (rad, rad/s). The integral states
+        are not bounded by the model (limit inf).
+    integral : bool
+        With the integral states (6 states) or without (4 states).
+
+    Returns
+    -------
+    TrackingErrorModel
+
+    Raises
+    ------
+    ValueError
+        If the region is not a centred box of 4 states.
+    """
+    from ..ts.uncertainty import NormBounded
+    from .trajectory import DEFAULT_PATH, abs_max, cos_range, reference_bounds, sin_range
+
+    path = DEFAULT_PATH if path is None else path
+    if region.dim != 4 or not region.is_centred:
+        raise ValueError("the error region must be a centred box of (e1, e2, ė1, ė2)")
+    a1, a2, a3, _, _ = lumped_coefficients(params)
+    lim = region.box[:, 1]
+    ref = reference_bounds(path, params)
+    q2lo, q2hi = ref.q[1, 0] - lim[1], ref.q[1, 1] + lim[1]
+    c_rng = cos_range(q2lo, q2hi)
+    c2_hi = max(c_rng[0] ** 2, c_rng[1] ** 2)
+    c2_lo = 0.0 if c_rng[0] <= 0 <= c_rng[1] else min(c_rng[0] ** 2, c_rng[1] ** 2)
+    D0 = a3 * (a1 - a3)
+    if D0 - a2**2 * c2_hi <= 0:
+        raise ValueError("det M is not positive over the q2 range")
+    z11 = (1 / (D0 - a2**2 * c2_lo), 1 / (D0 - a2**2 * c2_hi))
+    bounds = np.array([c_rng, z11])
+    # Entry-wise bound of |M⁻¹| = z11 |adj M|.
+    m12 = abs_max((a3 + a2 * c_rng[0], a3 + a2 * c_rng[1]))
+    m11 = abs_max((a1 + 2 * a2 * c_rng[0], a1 + 2 * a2 * c_rng[1]))
+    minv = z11[1] * np.array([[a3, m12], [m12, m11]])
+    S2 = abs_max(sin_range(q2lo, q2hi))
+    C2 = abs_max(cos_range(q2lo, q2hi))
+    Sd = abs_max(sin_range(*ref.q[1]))
+    vd1, vd2 = ref.dq
+    A1, A2 = ref.ddq
+    V1, V2 = vd1 + lim[2], vd2 + lim[3]
+    wbar = a2 * np.array(
+        [
+            [S2 * (2 * A1 + A2) + C2 * (2 * V1 * V2 + V2**2), 2 * Sd * V2,
+             Sd * (2 * vd1 + vd2 + V2)],
+            [S2 * A1 + C2 * V1**2, Sd * (vd1 + V1), 0.0],
+        ]
+    )
+    dbar = minv @ wbar * (1 + 1e-9)
+    n = 6 if integral else 4
+    o = n - 4
+    cols, rows, labels = [], [], []
+    for i in range(2):
+        for j, name in enumerate(("e2", "de1", "de2")):
+            if dbar[i, j] > 0:
+                cols.append(dbar[i, j] * np.eye(n)[o + 2 + i])
+                rows.append(np.eye(n)[o + 1 + j])
+                labels.append(f"D{i + 1},{name}")
+    unc = NormBounded(np.array(cols).T, np.array(rows), tuple(labels))
+    matrices = _tracking_matrices(params, integral)
+
+    def premises(x):
+        c = np.cos(np.asarray(x, float)[..., 1])
+        return np.stack([c, dynamics.inverse_mass_determinant(c, params.coefficients)], -1)
+
+    base = sector_model(premises, bounds, matrices, TRACKING_PREMISES, None)
+    limits = np.r_[np.full(o, np.inf), lim]
+    return TrackingErrorModel(
+        base.A,
+        base.B,
+        base.bounds,
+        premises,
+        base.names,
+        None,
+        unc,
+        params=params,
+        path=path,
+        integral=integral,
+        error_region=region,
+        limits=limits,
+        reference=ref,
+        inverse_mass_bound=minv,
+        mismatch_bound=dbar,
+        kernel_premises=("mass", TRACKING_PREMISES, bounds.copy()),
     )

@@ -14,7 +14,16 @@ from numpy.typing import ArrayLike, NDArray
 
 from .kinematics import inverse_kinematics, tip_jacobian
 
-__all__ = ["LPath", "DEFAULT_PATH", "minimum_jerk", "Reference"]
+__all__ = [
+    "LPath",
+    "DEFAULT_PATH",
+    "minimum_jerk",
+    "Reference",
+    "ReferenceBounds",
+    "reference_bounds",
+    "sin_range",
+    "cos_range",
+]
 
 
 def minimum_jerk(tau: ArrayLike) -> tuple[NDArray, NDArray, NDArray]:
@@ -123,3 +132,155 @@ def _jacobian_dot_times_dq(q, dq, params) -> NDArray:
 
 #: The path used in this book (see the simulation chapter for the choices).
 DEFAULT_PATH = LPath()
+
+
+# --------------------------------------------------------------------------
+# Proven bounds of the reference along the path
+# --------------------------------------------------------------------------
+#: max of s' = 30τ²(1 − τ)² on [0, 1] (at τ = 1/2).
+MAX_SPEED = 30.0 / 16.0
+#: max of |s''| = 60|τ(1 − τ)(1 − 2τ)| on [0, 1] (at τ = (3 ∓ √3)/6): 10/√3.
+MAX_ACCELERATION = 10.0 / np.sqrt(3.0)
+#: Relative widening of every bound, for the rounding of the float arithmetic.
+ROUNDING = 1e-9
+
+
+def sin_range(lo: float, hi: float) -> tuple[float, float]:
+    """Exact [min, max] of sin over [lo, hi]: the end points or an inner ±1.
+
+    Examples
+    --------
+    >>> [round(v, 3) for v in sin_range(0.0, 2.0)]
+    [0.0, 1.0]
+    """
+    if hi < lo:
+        raise ValueError("hi must not be below lo")
+    vals = [np.sin(lo), np.sin(hi)]
+    k = np.ceil((lo - np.pi / 2) / np.pi)
+    while np.pi / 2 + k * np.pi <= hi:
+        vals.append(np.sin(np.pi / 2 + k * np.pi))
+        k += 1
+    return float(min(vals)), float(max(vals))
+
+
+def cos_range(lo: float, hi: float) -> tuple[float, float]:
+    """Exact [min, max] of cos over [lo, hi] (cos v = sin(v + π/2))."""
+    return sin_range(lo + np.pi / 2, hi + np.pi / 2)
+
+
+def abs_max(rng: tuple[float, float]) -> float:
+    """max |v| over the interval ``rng``."""
+    return float(max(abs(rng[0]), abs(rng[1])))
+
+
+@dataclass(frozen=True)
+class ReferenceBounds:
+    """Proven bounds of the joint reference over a whole path (rests included).
+
+    Attributes
+    ----------
+    q : ndarray (2, 2)
+        [min, max] of q_d1 and q_d2 (rad).
+    dq, ddq : ndarray (2,)
+        Upper bounds of |q̇_di| (rad/s) and |q̈_di| (rad/s²).
+    slices : int
+        Pieces each segment was cut into.
+    """
+
+    q: NDArray
+    dq: NDArray
+    ddq: NDArray
+    slices: int
+
+
+def _piece_bounds(pa, pb, d, T, params, elbow) -> tuple:
+    """Interval bounds of q, |q̇|, |q̈| while the tip runs from pa to pb along d.
+
+    On the piece the tip is p = pa + u (pb − pa), u ∈ [0, 1]. Then
+    |p|² is a quadratic in u (exact range), q2 = ∓ arccos((|p|² − L1² − L2²)
+    /(2 L1 L2)) is monotone in |p|², the direction φ = atan2(x, y) is
+    monotone along a line that misses the origin, and
+    ψ(q2) = atan2(L2 sin q2, L1 + L2 cos q2), with q1 = φ − ψ, is monotone in
+    q2 while L2 + L1 cos q2 keeps its sign (checked on the interval). The
+    rates q̇ = J⁻¹ d s'/T and q̈ = J⁻¹ (d s''/T² − J̇ q̇) are bounded entry by
+    entry with |J⁻¹| <= |adj J| / (L1 L2 min |sin q2|), exact ranges of sin
+    and cos on the angle intervals, |s'| <= MAX_SPEED and
+    |s''| <= MAX_ACCELERATION.
+    """
+    L1, L2 = params.L1, params.L2
+    w = pb - pa
+    ww = float(w @ w)
+    u_star = float(np.clip(-(pa @ w) / ww, 0.0, 1.0)) if ww > 0 else 0.0
+    r2 = [float(v @ v) for v in (pa, pb, pa + u_star * w)]
+    c2 = [(v - L1**2 - L2**2) / (2 * L1 * L2) for v in (min(r2), max(r2))]
+    if min(c2) < -1 or max(c2) > 1:
+        raise ValueError("the path leaves the reach of the arm")
+    sign = -1.0 if elbow == "up" else 1.0
+    q2 = sorted(sign * np.arccos(np.clip(c2, -1, 1)))
+    if abs(pa[0] * w[1] - pa[1] * w[0]) == 0 and ww > 0:
+        raise ValueError("a path segment runs through the shoulder")
+    phi = sorted([np.arctan2(pa[0], pa[1]), np.arctan2(pb[0], pb[1])])
+    if phi[1] - phi[0] >= np.pi:
+        raise ValueError("a path piece wraps around the shoulder")
+    clo, chi = cos_range(*q2)
+    if (L2 + L1 * clo) * (L2 + L1 * chi) < 0:
+        raise ValueError("psi(q2) is not monotone on a piece; use more slices")
+    psi = sorted(np.arctan2(L2 * np.sin(v), L1 + L2 * np.cos(v)) for v in q2)
+    q1 = (phi[0] - psi[1], phi[1] - psi[0])
+    q12 = (q1[0] + q2[0], q1[1] + q2[1])
+    s2 = sin_range(*q2)
+    if s2[0] <= 0 <= s2[1]:
+        raise ValueError("the path passes a kinematic singularity (sin q2 = 0)")
+    s1, c1 = abs_max(sin_range(*q1)), abs_max(cos_range(*q1))
+    s12, c12 = abs_max(sin_range(*q12)), abs_max(cos_range(*q12))
+    det = L1 * L2 * min(abs(s2[0]), abs(s2[1]))
+    adj = np.array([[L2 * s12, L2 * c12], [L1 * s1 + L2 * s12, L1 * c1 + L2 * c12]])
+    jinv = adj / det
+    d = np.abs(d)
+    dq = jinv @ d * MAX_SPEED / T
+    w1, w12 = dq[0], dq[0] + dq[1]
+    centripetal = np.array(
+        [L1 * s1 * w1**2 + L2 * s12 * w12**2, L1 * c1 * w1**2 + L2 * c12 * w12**2]
+    )
+    ddq = jinv @ (d * MAX_ACCELERATION / T**2 + centripetal)
+    return np.array([q1, q2]), dq, ddq
+
+
+def reference_bounds(path: LPath, params, slices: int = 400) -> ReferenceBounds:
+    """Proven bounds of q_d, |q̇_d| and |q̈_d| over the whole of ``path``.
+
+    Each segment is cut into ``slices`` pieces of equal length; on each
+    piece the bounds of :func:`_piece_bounds` hold by interval arguments
+    (monotone maps, exact ranges of sin and cos, the maxima of the
+    minimum-jerk profile), so their union holds on the path. The rests add
+    only the end points (q̇_d = q̈_d = 0). Every bound is widened by
+    :data:`ROUNDING` relative, against rounding. Not a sampled maximum: a
+    sampled maximum lies below these bounds (tested).
+
+    Raises
+    ------
+    ValueError
+        If the path leaves the reach, passes a singularity, or a piece is too
+        long for the monotonicity arguments (raise ``slices``).
+    """
+    if slices < 1:
+        raise ValueError("slices must be at least 1")
+    pts = [np.asarray(v, float) for v in (path.start, path.corner, path.end)]
+    qs, dqs, ddqs = [], [], []
+    for p0, p1 in zip(pts[:-1], pts[1:]):
+        d = p1 - p0
+        for k in range(slices):
+            pa, pb = p0 + d * k / slices, p0 + d * (k + 1) / slices
+            q, dq, ddq = _piece_bounds(pa, pb, d, path.t_segment, params, path.elbow)
+            qs.append(q)
+            dqs.append(dq)
+            ddqs.append(ddq)
+    qs = np.array(qs)
+    q = np.stack([qs[:, :, 0].min(0), qs[:, :, 1].max(0)], -1)
+    pad = ROUNDING * (1 + np.abs(q))
+    return ReferenceBounds(
+        q + pad * [-1, 1],
+        np.max(dqs, 0) * (1 + ROUNDING),
+        np.max(ddqs, 0) * (1 + ROUNDING),
+        slices,
+    )

@@ -2,10 +2,11 @@
 
 Imports nothing about any particular plant. :mod:`.region` (boxes),
 :mod:`.sector` (sector nonlinearity), :mod:`.uncertainty` (norm-bounded
-bounds and coverage), :mod:`.reduction` (frozen premises) and :mod:`.lmi`
-(synthesis and checks).
+bounds and coverage), :mod:`.reduction` (frozen premises),
+:mod:`.augment` (integral action) and :mod:`.lmi` (synthesis and checks).
 """
 
+from .augment import augment_integral, augment_matrices, output_matrix
 from .reduction import (
     ReducedModel,
     attach_frozen_uncertainty,
@@ -31,6 +32,9 @@ from .uncertainty import (
 )
 
 __all__ = [
+    "augment_integral",
+    "augment_matrices",
+    "output_matrix",
     "Region",
     "OutsideRegionError",
     "vertex_bits",
