@@ -3,7 +3,9 @@
 Holds :func:`certified_design` (the regulator the arm can run: gravity as
 premises, bounded torques, a pole disk for 1 kHz sampling, the largest
 guaranteed ellipsoid), :func:`set_point_design`, :func:`legacy_design` and
-:func:`tracking_design`. The synthesis is :mod:`tspaper.ts.lmi`; the models
+:func:`tracking_design`; the certified tracking law on the tracking-error
+model (:func:`tracking_error_design`, with or without integral action) and
+the LQI schedule (:func:`lqi_schedule`). The synthesis is :mod:`tspaper.ts.lmi`; the models
 are in :mod:`tspaper.arm.models`.
 """
 
@@ -66,6 +68,18 @@ __all__ = [
     "CERTIFIED_ALPHA",
     "TRACKING_ALPHA",
     "TRACKING_GAIN_BOUND",
+    "TrackingDesign",
+    "tracking_problem",
+    "tracking_error_design",
+    "tracking_error_designs",
+    "tracking_states",
+    "tracking_frozen_check",
+    "tracking_sampled_rate",
+    "feedforward_bound",
+    "lqi_schedule",
+    "TRACKING_SHAPE",
+    "TRACKING_ALPHA_GRID",
+    "TRACKING_SAMPLED_FRACTIONS",
 ]
 
 #: Errors the regulator's model covers: |q_i − q_i*| <= 1.5 rad, |q̇_i| <= 3 rad/s.
@@ -769,3 +783,315 @@ def friction_ultimate_bound(design: RegulatorDesign, friction) -> UltimateBound:
         bool(level <= np.sqrt(design.ellipsoid_level)),
         ellipsoid_extents(design.X, level**2),
     )
+
+
+# --------------------------------------------------------------------------
+# Certified tracking designs on the tracking-error model
+# --------------------------------------------------------------------------
+#: Semi-axes of the ellipsoid shape the tracking design enlarges, on
+#: ξ = (∫e1, ∫e2, e1, e2, ė1, ė2) (rad s, rad, rad/s): the error region's
+#: half-widths, and 0.1 rad s for the integrals.
+TRACKING_SHAPE = (0.1, 0.1, 0.1, 0.1, 0.5, 0.5)
+#: Decay rates (1/s) tried for the tracking designs' range (see the tests).
+TRACKING_ALPHA_GRID = (0.2, 0.5, 1.0, 2.0, 3.0, 5.0, 7.0, 10.0, 15.0, 20.0)
+
+
+def feedforward_bound(params, model) -> NDArray:
+    """Proven bound of |τ_d + G(q) − G(q_d)| per joint over the path and the error region.
+
+    τ_d = M(q_d) q̈_d + C(q_d, q̇_d) q̇_d + K q̇_d + G(q_d). Each term is bounded
+    with the proven path bounds of ``model.reference``: |M(q_d)| entry by
+    entry over the cos q_d2 range, C(q_d, q̇_d) q̇_d = a2 sin q_d2
+    (−(2 q̇1 q̇2 + q̇2²), q̇1²), G(q_d) = (a4 sin q1 + a5 sin q12, a5 sin q12)
+    over the angle intervals (exact ranges of sin), and
+    |G(q) − G(q_d)| <= (a4 ē1 + a5 (ē1 + ē2), a5 (ē1 + ē2)) since sin is
+    1-Lipschitz.
+    """
+    from .params import lumped_coefficients
+    from .trajectory import abs_max, cos_range, sin_range
+
+    a1, a2, a3, a4, a5 = lumped_coefficients(params)
+    ref = model.reference
+    (q1lo, q1hi), (q2lo, q2hi) = ref.q
+    c = cos_range(q2lo, q2hi)
+    m11 = abs_max((a1 + 2 * a2 * c[0], a1 + 2 * a2 * c[1]))
+    m12 = abs_max((a3 + a2 * c[0], a3 + a2 * c[1]))
+    Mbar = np.array([[m11, m12], [m12, a3]])
+    sd = abs_max(sin_range(q2lo, q2hi))
+    v1, v2 = ref.dq
+    coriolis = a2 * sd * np.array([2 * v1 * v2 + v2**2, v1**2])
+    s1 = sin_range(q1lo, q1hi)
+    s12 = sin_range(q1lo + q2lo, q1hi + q2hi)
+    # a4 sin q1 + a5 sin q12 is affine in (sin q1, sin q12): extreme at a corner.
+    g1 = max(abs(a4 * s + a5 * t) for s in s1 for t in s12)
+    g2 = a5 * abs_max(s12)
+    e1, e2 = model.error_region.box[:2, 1]
+    dG = np.array([a4 * e1 + a5 * (e1 + e2), a5 * (e1 + e2)])
+    K = np.array([params.k1, params.k2])
+    return (Mbar @ ref.ddq + coriolis + K * ref.dq + np.array([g1, g2]) + dG) * (
+        1 + 1e-9
+    )
+
+
+@dataclass(frozen=True)
+class TrackingDesign:
+    """A certified PDC tracking law u = τ_d + G(q) − G(q_d) − Σ h_i(q2) F_i ξ.
+
+    ξ = (∫e, e, ė) (or (e, ė) without the integral), e = q − q_d; the
+    memberships are those of the measured q2
+    (:class:`tspaper.arm.models.TrackingErrorModel`).
+
+    Attributes
+    ----------
+    pdc : PDCDesign
+        The LMI certificate on ξ.
+    torque_limit : ndarray (2,)
+        |u_k| <= torque_limit[k] while ξ stays in the guaranteed ellipsoid.
+    feedforward : ndarray (2,)
+        Proven bound of |τ_d + G(q) − G(q_d)| (:func:`feedforward_bound`).
+    budget : ndarray (2,)
+        torque_limit − feedforward: the bound |v_k| imposed on the ellipsoid.
+    sample_period : float
+    ellipsoid_level : float
+        c of the guaranteed set {ξ : ξᵀ X⁻¹ ξ <= c}.
+    sampled, sampled_alpha, sampled_trials
+        As in :class:`RegulatorDesign` (:func:`sampled_rate`).
+    """
+
+    pdc: PDCDesign
+    torque_limit: NDArray
+    feedforward: NDArray
+    budget: NDArray
+    sample_period: float
+    ellipsoid_level: float
+    sampled: object = None
+    sampled_alpha: float | None = None
+    sampled_trials: tuple = ()
+
+    F = property(lambda self: self.pdc.F, doc="Gains F_i, shape (r, 2, n).")
+    X = property(lambda self: self.pdc.X, doc="LMI variable; V = ξᵀ X⁻¹ ξ.")
+    model = property(lambda self: self.pdc.model, doc="The tracking-error model.")
+    alpha = RegulatorDesign.alpha
+    integral = property(lambda self: self.pdc.model.integral, doc="With ∫e.")
+
+    def gain(self, x: ArrayLike) -> NDArray:
+        """Blended gain Σ h_i F_i at the MEASURED arm state x (..., 4), shape (..., 2, n)."""
+        return self.pdc.gain(x)
+
+    def extents(self) -> NDArray:
+        """Half-widths of the guaranteed ellipsoid along each component of ξ."""
+        return ellipsoid_extents(self.X, self.ellipsoid_level)
+
+    def in_region(self) -> bool:
+        """Whether the guaranteed ellipsoid lies in the model's error region."""
+        return bool(np.all(self.extents() <= self.model.limits * (1 + 1e-9)))
+
+
+def _tracking_lmis(model, budget) -> PDCProblem:
+    """The tracking LMIs: pole disk, |v_k| <= budget_k and inside the region on E."""
+    n = model.states
+    return PDCProblem(
+        model,
+        relaxation=REGULATOR_RELAXATION,
+        constraints=[
+            DiskPoles(*POLE_DISK),
+            InputBound(mu=np.asarray(budget, float)),
+            InsideBox(model.limits),
+        ],
+        objective="ellipsoid",
+        shape=TRACKING_SHAPE[6 - n :],
+        solver_options=REGULATOR_SOLVER_OPTIONS,
+    )
+
+
+def tracking_problem(
+    params=PAPER_PARAMS, path: LPath = DEFAULT_PATH, integral: bool = True
+) -> tuple:
+    """Build the tracking LMIs on :func:`tspaper.arm.models.tracking_error_model`.
+
+    Constraints: the pole disk :data:`POLE_DISK`; |v_k| <= budget_k on the
+    guaranteed ellipsoid, budget = :func:`torque_limits` −
+    :func:`feedforward_bound` (so |u_k| <= the limits there); the ellipsoid
+    inside the error region (the integral states free); objective: the
+    largest ellipsoid of shape :data:`TRACKING_SHAPE`. Relaxation: the
+    regulator's (:data:`REGULATOR_RELAXATION`). The decay rate is the DPP
+    parameter.
+
+    Returns
+    -------
+    problem : PDCProblem
+    limit, feedforward, budget : ndarray (2,)
+
+    Raises
+    ------
+    ValueError
+        If the feedforward bound exceeds a torque limit.
+    """
+    from .models import tracking_error_model
+
+    model = tracking_error_model(params, path, integral=integral)
+    limit = torque_limits(params)
+    ff = feedforward_bound(params, model)
+    budget = limit - ff
+    if np.any(budget <= 0):
+        raise ValueError("the feedforward alone can exceed the torque limits")
+    return _tracking_lmis(model, budget), limit, ff, budget
+
+
+@lru_cache(maxsize=8)
+def _tracking_compiled(params, path: LPath, integral: bool) -> tuple:
+    """:func:`tracking_problem`, compiled once per (params, path, integral)."""
+    out = tracking_problem(params, path, integral)
+    out[0].compile()
+    return out
+
+
+@lru_cache(maxsize=128)
+def _tracking_solve(params, path: LPath, alpha: float, integral: bool):
+    """One solve at ``alpha``: the :class:`TrackingDesign`, or the exception."""
+    from ..ts.lmi import InfeasibleLMI, LMINumericalError
+
+    prob, limit, ff, budget = _tracking_compiled(params, path, integral)
+    try:
+        pdc = prob.solve(alpha)
+    except (InfeasibleLMI, LMINumericalError) as exc:
+        return exc
+    return TrackingDesign(pdc, limit, ff, budget, SAMPLE_PERIOD, 1.0)
+
+
+def tracking_error_design(
+    params=PAPER_PARAMS,
+    path: LPath = DEFAULT_PATH,
+    alpha: float = REGULATOR_ALPHA,
+    integral: bool = True,
+) -> TrackingDesign:
+    """Design the certified T-S tracking law on the tracking-error model.
+
+    The book's LMI recipe (:func:`tracking_problem`) at decay rate
+    ``alpha``; the LMIs are compiled once per (params, path, integral) and
+    each solve is cached, so a sweep over α is one compile and one solve per
+    α. The design is certified by the solver and the numpy re-check of every
+    block; it is continuous-time: its 1 kHz check is :func:`sampled_rate`.
+
+    Raises
+    ------
+    InfeasibleLMI, LMINumericalError
+        If the LMIs are not certified at ``alpha``.
+    """
+    design = _tracking_solve(params, path, float(alpha), bool(integral))
+    if isinstance(design, Exception):
+        raise design
+    return design
+
+
+def tracking_error_designs(
+    params=PAPER_PARAMS,
+    path: LPath = DEFAULT_PATH,
+    alphas: tuple = TRACKING_ALPHA_GRID,
+    integral: bool = True,
+) -> dict:
+    """:func:`tracking_error_design` for several α: α -> design, or the exception."""
+    return {a: _tracking_solve(params, path, float(a), bool(integral)) for a in alphas}
+
+
+def tracking_states(design: TrackingDesign, n: int = 4000, seed: int = 0) -> NDArray:
+    """Random s = (ξ, q_d, q̇_d, q̈_d) for :func:`frozen_check`: (e, ė) in the region, t on the path.
+
+    The integral states (which the model does not depend on) are normal with
+    the ellipsoid's extents.
+    """
+    model = design.model
+    rng = np.random.default_rng(seed)
+    lim = model.error_region.box[:, 1]
+    e = rng.uniform(-lim, lim, (n, 4))
+    parts = [e]
+    if model.integral:
+        parts.insert(0, rng.normal(size=(n, 2)) * design.extents()[:2])
+    t = rng.uniform(0.0, model.path.duration, n)
+    ref = model.path.reference(t, model.params)
+    return np.concatenate(parts + [ref.q, ref.dq, ref.ddq], -1)
+
+
+def tracking_frozen_check(design: TrackingDesign, n: int = 4000, seed: int = 0):
+    """:func:`tspaper.ts.lmi.frozen_check` of the design on the true error dynamics.
+
+    At :func:`tracking_states`: A_cl = A(ξ, t) − B(q2) Σ h_j F_j with the
+    true A (nominal part and the exact mismatch D) and the memberships of
+    the measured q2.
+    """
+    from ..ts.lmi import frozen_check
+
+    model = design.model
+    return frozen_check(
+        design.pdc,
+        model.exact_matrices,
+        model.extended_memberships,
+        tracking_states(design, n, seed),
+    )
+
+
+#: Fractions of the synthesis rate at which the 1 kHz sampled loop of a tracking
+#: design is tried (:func:`tracking_sampled_rate`), largest first.
+TRACKING_SAMPLED_FRACTIONS = (1.0, 0.99, 0.95, 0.9, 0.8, 0.5)
+
+
+def tracking_sampled_rate(
+    design: TrackingDesign, fractions: tuple = TRACKING_SAMPLED_FRACTIONS
+) -> TrackingDesign:
+    """:func:`sampled_rate` of a tracking design, on the grid ``fractions`` × α.
+
+    The same check as the regulator's: the zero-order-hold vertex model at
+    :data:`SAMPLE_PERIOD`, memberships frozen over a sample, the uncertainty
+    to first order in the period; checked, not proven (issue 20).
+
+    Raises
+    ------
+    ValueError
+        If no rate of the grid is certified.
+    """
+    a = design.pdc.alpha
+    return sampled_rate(design, tuple(a * f for f in fractions))
+
+
+def lqi_schedule(
+    params, ref, omega: float, every: int = 50
+) -> tuple[NDArray, NDArray]:
+    """LQR gains with integral action along the reference, on ξ = (∫e, e, ė).
+
+    The linearisation of :func:`tspaper.arm.controllers.reference_linearisation`
+    (u = τ_d + G(q) − G(q_d) + v, e = q − q_d), augmented with ∫e by
+    :func:`tspaper.ts.augment_matrices`. Weights
+    Q = diag(ω⁶, ω⁶, ω⁴, ω⁴, ω², ω²), R = diag(m̄)⁻², m̄ the diagonal of M at
+    the start: the LQR family's weights of
+    :func:`tspaper.arm.controllers.lqr_schedule` with the next power of ω on
+    ∫e. On a decoupled joint m q̈ = v, the closed-loop poles are the
+    third-order Butterworth pattern −ω, ω e^{±3πj/4}, all of modulus ω, as
+    the LQR's ω e^{±5πj/6} (ζ = √3/2) are: ω keeps the meaning of a
+    bandwidth, as for the LQR, PID and computed-torque families (tested).
+    The law is v = −K(t) ξ.
+
+    Returns
+    -------
+    times : ndarray (S,)
+    gains : ndarray (S, 2, 6)
+
+    Raises
+    ------
+    ValueError
+        If ``omega`` is not positive.
+    """
+    import control
+
+    from ..ts.augment import augment_matrices
+    from .controllers import reference_linearisation
+
+    if not omega > 0:
+        raise ValueError("omega must be positive")
+    A, B = reference_linearisation(params, ref)
+    Aa, Ba = augment_matrices(A, B, np.eye(4)[:2])
+    m = np.diagonal(dynamics.mass_matrix(ref.q[0], params))
+    Q = np.diag([omega**6] * 2 + [omega**4] * 2 + [omega**2] * 2)
+    R = np.diag(1.0 / m**2)
+    index = np.unique(np.r_[np.arange(0, len(A), every), len(A) - 1])
+    gains = np.array([control.lqr(Aa[i], Ba[i], Q, R)[0] for i in index])
+    return ref.t[index], gains
