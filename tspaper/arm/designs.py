@@ -888,7 +888,7 @@ class TrackingDesign:
 
 
 def _tracking_lmis(model, budget) -> PDCProblem:
-    """The tracking LMIs: pole disk, |v_k| <= budget_k and inside the region on E."""
+    """Build the tracking LMIs: pole disk, |v_k| <= budget_k and inside the region on E."""
     n = model.states
     return PDCProblem(
         model,
@@ -1053,9 +1053,7 @@ def tracking_sampled_rate(
     return sampled_rate(design, tuple(a * f for f in fractions))
 
 
-def lqi_schedule(
-    params, ref, omega: float, every: int = 50
-) -> tuple[NDArray, NDArray]:
+def lqi_schedule(params, ref, omega: float, every: int = 50) -> tuple[NDArray, NDArray]:
     """LQR gains with integral action along the reference, on ξ = (∫e, e, ė).
 
     The linearisation of :func:`tspaper.arm.controllers.reference_linearisation`

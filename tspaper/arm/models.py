@@ -472,7 +472,7 @@ class TrackingErrorModel(SectorModel):
         )
 
     def mismatch_matrix(self, xi: ArrayLike, qd, dqd, ddqd) -> NDArray:
-        """The exact D(ξ, t) (..., 2, 3) with ë = M(q)⁻¹(v − K ė) + D (e2, ė1, ė2).
+        """Return the exact D(ξ, t) (..., 2, 3) with ë = M(q)⁻¹(v − K ė) + D (e2, ė1, ė2).
 
         See :func:`tracking_error_model` for its derivation.
         """
@@ -519,7 +519,7 @@ class TrackingErrorModel(SectorModel):
         return s[..., :n], s[..., n : n + 2], s[..., n + 2 : n + 4], s[..., n + 4 :]
 
     def exact_matrices(self, s: ArrayLike) -> tuple[NDArray, NDArray]:
-        """The true (A, B) with ξ' = A ξ + B v, at s = (ξ, q_d, q̇_d, q̈_d) (..., n + 6).
+        """Return the true (A, B), ξ' = A ξ + B v, at s = (ξ, q_d, q̇_d, q̈_d) (..., n + 6).
 
         A is the nominal A(q2) plus the mismatch D in the ë rows; the form
         :func:`tspaper.ts.lmi.frozen_check` takes (``exact``).
@@ -551,7 +551,7 @@ class TrackingErrorModel(SectorModel):
 
 
 def _tracking_matrices(params, integral: bool):
-    """z = (cos q2, z11) -> (A, B) of ξ' = A ξ + B v without the mismatch."""
+    """Return the map z = (cos q2, z11) -> (A, B) of the nominal part."""
     a1, a2, a3, _, _ = lumped_coefficients(params)
     K = np.diag([params.k1, params.k2])
 
@@ -584,7 +584,7 @@ def tracking_error_model(
     region: Region = TRACKING_ERROR_REGION,
     integral: bool = True,
 ) -> TrackingErrorModel:
-    """Return a 4-rule T-S model of the tracking error along ``path``, with proven mismatch.
+    r"""Return a 4-rule T-S model of the tracking error along ``path``, with proven mismatch.
 
     **Dynamics.** With e = q − q_d and u = τ_d + G(q) − G(q_d) + v, where
     τ_d = M(q_d) q̈_d + C(q_d, q̇_d) q̇_d + K q̇_d + G(q_d) is the inverse
@@ -592,8 +592,8 @@ def tracking_error_model(
 
     .. math::
 
-        M(q)\\,\\ddot e = v - K\\dot e - [M(q) - M(q_d)]\\,\\ddot q_d
-        - [C(q,\\dot q)\\dot q - C(q_d,\\dot q_d)\\dot q_d].
+        M(q)\,\ddot e = v - K\dot e - [M(q) - M(q_d)]\,\ddot q_d
+        - [C(q,\dot q)\dot q - C(q_d,\dot q_d)\dot q_d].
 
     **Nominal part.** ë = M(q)⁻¹ (v − K ė), with M(q)⁻¹ = z11 adj M(cos q2)
     affine in z11 and z10 = z11 cos q2; A and B are therefore multi-affine in
@@ -608,12 +608,12 @@ def tracking_error_model(
 
     .. math::
 
-        w = W(\\xi, t) (e_2, \\dot e_1, \\dot e_2)^T,\\quad
-        W = a_2 \\begin{bmatrix}
-        \\sigma_c(2\\ddot q_{d1} + \\ddot q_{d2}) - \\sigma_s(2\\dot q_1\\dot q_2 + \\dot q_2^2)
-        & -2 s_d \\dot q_2 & -s_d(2\\dot q_{d1} + \\dot q_{d2} + \\dot q_2) \\\\
-        \\sigma_c \\ddot q_{d1} + \\sigma_s \\dot q_1^2 & s_d(\\dot q_{d1} + \\dot q_1) & 0
-        \\end{bmatrix},
+        w = W(\xi, t) (e_2, \dot e_1, \dot e_2)^T,\quad
+        W = a_2 \begin{bmatrix}
+        \sigma_c(2\ddot q_{d1} + \ddot q_{d2}) - \sigma_s(2\dot q_1\dot q_2 + \dot q_2^2)
+        & -2 s_d \dot q_2 & -s_d(2\dot q_{d1} + \dot q_{d2} + \dot q_2) \\
+        \sigma_c \ddot q_{d1} + \sigma_s \dot q_1^2 & s_d(\dot q_{d1} + \dot q_1) & 0
+        \end{bmatrix},
 
     s_d = sin q_d2, and ë − M⁻¹(v − K ė) = D (e2, ė1, ė2) with D = −M(q)⁻¹ W.
     Entry by entry |D| <= |M⁻¹|‾ |W|‾ = b, where |W|‾ replaces every factor
@@ -650,7 +650,13 @@ def tracking_error_model(
         If the region is not a centred box of 4 states.
     """
     from ..ts.uncertainty import NormBounded
-    from .trajectory import DEFAULT_PATH, abs_max, cos_range, reference_bounds, sin_range
+    from .trajectory import (
+        DEFAULT_PATH,
+        abs_max,
+        cos_range,
+        reference_bounds,
+        sin_range,
+    )
 
     path = DEFAULT_PATH if path is None else path
     if region.dim != 4 or not region.is_centred:
@@ -679,8 +685,11 @@ def tracking_error_model(
     V1, V2 = vd1 + lim[2], vd2 + lim[3]
     wbar = a2 * np.array(
         [
-            [S2 * (2 * A1 + A2) + C2 * (2 * V1 * V2 + V2**2), 2 * Sd * V2,
-             Sd * (2 * vd1 + vd2 + V2)],
+            [
+                S2 * (2 * A1 + A2) + C2 * (2 * V1 * V2 + V2**2),
+                2 * Sd * V2,
+                Sd * (2 * vd1 + vd2 + V2),
+            ],
             [S2 * A1 + C2 * V1**2, Sd * (vd1 + V1), 0.0],
         ]
     )
@@ -699,7 +708,9 @@ def tracking_error_model(
 
     def premises(x):
         c = np.cos(np.asarray(x, float)[..., 1])
-        return np.stack([c, dynamics.inverse_mass_determinant(c, params.coefficients)], -1)
+        return np.stack(
+            [c, dynamics.inverse_mass_determinant(c, params.coefficients)], -1
+        )
 
     base = sector_model(premises, bounds, matrices, TRACKING_PREMISES, None)
     limits = np.r_[np.full(o, np.inf), lim]

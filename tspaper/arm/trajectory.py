@@ -169,7 +169,7 @@ def cos_range(lo: float, hi: float) -> tuple[float, float]:
 
 
 def abs_max(rng: tuple[float, float]) -> float:
-    """max |v| over the interval ``rng``."""
+    """Return max |v| over the interval ``rng``."""
     return float(max(abs(rng[0]), abs(rng[1])))
 
 

@@ -22,7 +22,7 @@ __all__ = ["augment_integral", "output_matrix", "augment_matrices"]
 
 
 def output_matrix(outputs: ArrayLike | Sequence[int], n: int) -> NDArray:
-    """The output matrix C (p, n) of ``outputs``: a matrix, or state indices.
+    """Return the output matrix C (p, n) of ``outputs``: a matrix, or state indices.
 
     Raises
     ------
@@ -89,17 +89,17 @@ def augment_integral(
     outputs: ArrayLike | Sequence[int],
     integral_limits: ArrayLike | None = None,
 ) -> SectorModel:
-    """Augment a T-S model with the integrals of the outputs y = C x.
+    r"""Augment a T-S model with the integrals of the outputs y = C x.
 
     The augmented state is ξ = (∫y, x), with
 
     .. math::
 
-        \\dot\\xi = \\sum_i h_i(x) \\left(
-        \\begin{bmatrix} 0 & C \\\\ 0 & A_i \\end{bmatrix} \\xi
-        + \\begin{bmatrix} 0 \\\\ B_i \\end{bmatrix} u \\right)
-        + \\begin{bmatrix} 0 \\\\ H \\end{bmatrix} \\Delta
-        \\begin{bmatrix} 0 & W \\end{bmatrix} \\xi .
+        \dot\xi = \sum_i h_i(x) \left(
+        \begin{bmatrix} 0 & C \\ 0 & A_i \end{bmatrix} \xi
+        + \begin{bmatrix} 0 \\ B_i \end{bmatrix} u \right)
+        + \begin{bmatrix} 0 \\ H \end{bmatrix} \Delta
+        \begin{bmatrix} 0 & W \end{bmatrix} \xi .
 
     The premises are read from the x part, so the memberships are those of
     the original model; a PDC law u = −Σ h_i F_i ξ then has integral action
