@@ -124,8 +124,8 @@ def test_integral_model_is_the_error_model_augmented_with_the_integral_of_e(mode
 
 
 def test_model_states_its_premises_for_the_simulation_kernel(model):
-    kind, names, bounds = model.kernel_premises
-    assert kind == "mass" and names == ("cos q2", "z11")
+    names, bounds = model.measured_premises
+    assert names == ("cos q2", "z11")
     np.testing.assert_array_equal(bounds, model.bounds)
 
 

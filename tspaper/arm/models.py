@@ -2,7 +2,8 @@
 
 Holds :func:`full_model`, :func:`reduced_model` (premises kept by name, the
 others frozen with the rigorous uncertainty), :func:`coupled_reduced_model`
-and :func:`trapezoid_model`. The generic machinery is in :mod:`tspaper.ts`;
+and :func:`trapezoid_model`, and :func:`tracking_error_model` (the tracking
+error along a path, with a proven mismatch bound). The generic machinery is in :mod:`tspaper.ts`;
 the paper's own 8-rule model and eq. (21) are audited in
 :mod:`tspaper.paper.audit`.
 """
@@ -438,9 +439,13 @@ class TrackingErrorModel(SectorModel):
         Entry-wise bound of |M(q)⁻¹| over the q2 range.
     mismatch_bound : ndarray (2, 3)
         Entry-wise bound b of |D| (the mismatch ë − M⁻¹(v − K ė) = D (e2, ė1, ė2)).
-    kernel_premises : tuple
-        ``("mass", ("cos q2", "z11"), bounds)``: what a simulation kernel
-        computes for the memberships, from the measured q2.
+    measured_premises : tuple
+        ``(("cos q2", "z11"), bounds)``: what a simulation kernel computes for
+        the memberships: cos q2 and z11 = 1/det M(q2) of the MEASURED q2 (not
+        of e2), then product sector memberships over ``bounds`` (first
+        premise the most significant bit, min before max). In the kernel's
+        terms these are the two mass premises of the gravity kind at the set
+        point (0, 0) applied to the measured angles.
     """
 
     params: object
@@ -451,7 +456,7 @@ class TrackingErrorModel(SectorModel):
     reference: object
     inverse_mass_bound: NDArray
     mismatch_bound: NDArray
-    kernel_premises: tuple
+    measured_premises: tuple
 
     @property
     def offset(self) -> int:
@@ -730,5 +735,5 @@ def tracking_error_model(
         reference=ref,
         inverse_mass_bound=minv,
         mismatch_bound=dbar,
-        kernel_premises=("mass", TRACKING_PREMISES, bounds.copy()),
+        measured_premises=(TRACKING_PREMISES, bounds.copy()),
     )

@@ -1,7 +1,8 @@
 """The L-shaped reference path and its time law, in Cartesian and joint space.
 
 The paper shows two perpendicular segments (its Fig. 2) but gives no timing;
-every choice made here is a field of :class:`LPath`. Kinematics are in
+every choice made here is a field of :class:`LPath`; :func:`reference_bounds`
+proves bounds of the joint reference over a path. Kinematics are in
 :mod:`tspaper.arm.kinematics`.
 """
 
