@@ -260,6 +260,44 @@ def _ts(setup: Setup, knob: NDArray):
     )
 
 
+def _tracking(integral: bool, name: str):
+    def build(setup: Setup, knob: NDArray):
+        alphas = tuple(float(a) for a in np.atleast_1d(knob))
+        found = designs.tracking_error_designs(
+            setup.params, setup.path, alphas, integral
+        )
+        bad = {a: d for a, d in found.items() if isinstance(d, Exception)}
+        if bad:
+            raise ValueError(f"no certified {name} design at alpha = {sorted(bad)}")
+        gains = np.stack([found[a].F for a in alphas])
+        return PDCTracking(
+            setup.params, gains, clipped_memberships(found[alphas[0]].model), name=name
+        )
+
+    return build
+
+
+def _ct_pid(setup: Setup, knob: NDArray):
+    return ComputedTorque.with_pid(setup.params, np.asarray(knob, float)[:, None])
+
+
+@lru_cache(maxsize=64)
+def _lqi_gains(
+    params: RobotParams, path: LPath, omega: float
+) -> tuple[NDArray, NDArray]:
+    t = np.arange(int(round(path.duration / PLANT_STEP)) + 1) * PLANT_STEP
+    return designs.lqi_schedule(params, path.reference(t, params), omega, every=100)
+
+
+def _lqi(setup: Setup, knob: NDArray):
+    schedules = [
+        _lqi_gains(setup.params, setup.path, float(w)) for w in np.atleast_1d(knob)
+    ]
+    return LQRTracking(
+        setup.params, schedules[0][0], np.stack([g for _, g in schedules]), name="lqi"
+    )
+
+
 def _ts_old(setup: Setup, knob: NDArray):
     d = setup.old
     return PDCTracking(
@@ -304,6 +342,10 @@ _SCALES = tuple(np.round(np.geomspace(0.25, 4.0, 9), 6))
 _BANDWIDTHS = tuple(np.round(np.geomspace(2.0, 128.0, 13), 6))
 #: Decay rates of the certified T-S family; each point is its own certified design.
 _ALPHAS = (0.2, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0)
+#: Decay rates of the tracking-error designs, up to the largest certified one
+#: (4 1/s with the integral, 32 1/s without; tests/test_arm_tracking.py).
+_TRACKING_ALPHAS_I = tuple(np.round(np.geomspace(0.2, 4.0, 9), 6))
+_TRACKING_ALPHAS = tuple(np.round(np.geomspace(0.2, 32.0, 12), 6))
 
 FAMILIES: dict[str, Family] = {
     f.name: f
@@ -346,6 +388,42 @@ FAMILIES: dict[str, Family] = {
             _BANDWIDTHS,
             None,
             _lqr,
+        ),
+        Family(
+            "ct+pid",
+            "computed torque + PID outer loop",
+            "M, C, K, G",
+            "bandwidth ω (rad/s)",
+            _BANDWIDTHS,
+            None,
+            _ct_pid,
+        ),
+        Family(
+            "lqi",
+            "gain-scheduled LQR + integral (LQI)",
+            "τ_d, G(q), linearisation",
+            "bandwidth ω (rad/s)",
+            _BANDWIDTHS,
+            None,
+            _lqi,
+        ),
+        Family(
+            "ts+I",
+            "T-S PDC + integral, certified on the tracking error",
+            "τ_d, G(q), T-S error model",
+            "decay rate α (1/s)",
+            _TRACKING_ALPHAS_I,
+            None,
+            _tracking(True, "ts+I"),
+        ),
+        Family(
+            "ts-err",
+            "T-S PDC, certified on the tracking error, no integral",
+            "τ_d, G(q), T-S error model",
+            "decay rate α (1/s)",
+            _TRACKING_ALPHAS,
+            None,
+            _tracking(False, "ts-err"),
         ),
         Family(
             "ts",

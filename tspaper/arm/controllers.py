@@ -36,6 +36,8 @@ __all__ = [
     "LQRTracking",
     "pid_gains",
     "lqr_schedule",
+    "lqr_gain",
+    "schedule_points",
     "reference_linearisation",
     "unchecked_memberships",
     "clipped_memberships",
@@ -184,36 +186,57 @@ def pid_gains(
 class ComputedTorque:
     """u = M(q)(q̈_d + K_D ė + K_P e + K_I ∫e dt) + C(q, q̇) q̇ + K q̇ + G(q), e = q_d − q.
 
-    K_P = ω², K_D = 2ω; ``omega`` is a float or a (B, 1) column, one
-    bandwidth per arm. ``ki`` (default 0) adds an integral of the error to
-    the outer loop: computed torque with a PID outer loop.
+    By default K_P = ω², K_D = 2ω and K_I = 0 (ζ = 1); ``omega`` is a float
+    or a (B, 1) column, one bandwidth per arm. ``kp``, ``kd`` (overriding
+    ω², 2ω) and ``ki`` (default 0, an integral of the error in the outer
+    loop: computed torque with a PID outer loop) are floats or (B, 1)
+    columns too; :meth:`with_pid` gives the textbook PID tuning.
     """
 
     params: object
     omega: ArrayLike = CT_BANDWIDTH
     name: str = "ct"
     ki: ArrayLike = 0.0
+    kp: ArrayLike | None = None
+    kd: ArrayLike | None = None
+
+    @classmethod
+    def with_pid(cls, params, omega: ArrayLike, name: str = "ct+pid") -> ComputedTorque:
+        """Return computed torque with a PID outer loop placing a triple pole at −ω.
+
+        On the decoupled error dynamics ë = v the loop
+        s³ + K_D s² + K_P s + K_I = (s + ω)³ gives K_D = 3ω, K_P = 3ω² and
+        K_I = ω³: the tuning of :func:`pid_gains` on a unit inertia.
+        """
+        w = np.asarray(omega, float)
+        if np.any(w <= 0):
+            raise ValueError("omega must be positive")
+        return cls(params, w, name, ki=w**3, kp=3 * w**2, kd=3 * w)
+
+    def _gains(self) -> tuple[NDArray, NDArray, NDArray]:
+        w = np.asarray(self.omega, float)
+        kp = w**2 if self.kp is None else np.asarray(self.kp, float)
+        kd = 2 * w if self.kd is None else np.asarray(self.kd, float)
+        return kp, kd, np.asarray(self.ki, float)
 
     def prepare(self, ref) -> None:
-        """Read the bandwidth as an array and zero the integral of the error."""
-        self._w = np.asarray(self.omega, float)
-        self._ki = np.asarray(self.ki, float)
+        """Read the gains as arrays and zero the integral of the error."""
+        self._kp, self._kd, self._ki = self._gains()
         self.integral = np.zeros(2)
 
     def __call__(self, k, x, ref, dt) -> NDArray:
         """Return the torques (..., 2) at sample ``k`` for the measured state ``x``."""
-        w = self._w
         e = ref.q[k] - x[..., :2]
-        v = ref.ddq[k] + 2 * w * (ref.dq[k] - x[..., 2:]) + w**2 * e
+        v = ref.ddq[k] + self._kd * (ref.dq[k] - x[..., 2:]) + self._kp * e
         if np.any(self._ki != 0):
             v = v + self._ki * self.integral
         self.integral = self.integral + e * dt
         return dynamics.inverse_dynamics(x[..., :2], x[..., 2:], v, self.params)
 
     def kernel_law(self, ref, dt: float, size: int) -> KernelLaw:
-        """Return the law for the compiled kernel, with k_P = ω², k_D = 2ω and k_I."""
-        w = np.asarray(self.omega, float)
-        return KernelLaw.computed_torque(w**2, 2 * w, self.ki, size, self.params)
+        """Return the law for the compiled kernel, with its k_P, k_D and k_I."""
+        kp, kd, ki = self._gains()
+        return KernelLaw.computed_torque(kp, kd, ki, size, self.params)
 
 
 @dataclass
@@ -334,13 +357,44 @@ def reference_linearisation(params, ref, step: float = 1e-6) -> tuple[NDArray, N
     return A, B
 
 
+def lqr_gain(A: ArrayLike, B: ArrayLike, Q: ArrayLike, R: ArrayLike) -> NDArray:
+    """Return the LQR gain K = R⁻¹ Bᵀ P, P the stabilising solution of the CARE.
+
+    The same gain as python-control's ``lqr`` (tested against it), from
+    :func:`scipy.linalg.solve_continuous_are` without its input checks and
+    system objects: a schedule of hundreds of gains takes milliseconds.
+    """
+    from scipy.linalg import solve, solve_continuous_are
+
+    A, B, Q, R = (np.asarray(v, float) for v in (A, B, Q, R))
+    P = solve_continuous_are(A, B, Q, R)
+    return solve(R, B.T @ P, assume_a="pos")
+
+
+def schedule_points(ref, every: int) -> tuple[NDArray, object]:
+    """Return the sample indices of a gain schedule and the reference at them.
+
+    Every ``every``-th sample and the last one.
+    """
+    from .trajectory import Reference
+
+    if every < 1:
+        raise ValueError(f"every must be at least 1, got {every}")
+    index = np.unique(np.r_[np.arange(0, len(ref.t), every), len(ref.t) - 1])
+    return index, Reference(
+        *(getattr(ref, f)[index] for f in ("t", "p", "q", "dq", "ddq"))
+    )
+
+
 def lqr_schedule(params, ref, omega: float, every: int = 50) -> tuple[NDArray, NDArray]:
-    """Return LQR gains along the reference (python-control ``lqr``), every ``every`` samples.
+    """Return LQR gains along the reference, every ``every`` samples.
 
     Weights: Q = diag(ω⁴, ω⁴, ω², ω²), R = diag(m̄)⁻², with m̄ the diagonal
     of M at the start of the reference. On a decoupled joint m q̈ = v this
     places the closed loop at natural frequency ω with ζ = √3/2, so ω plays
-    the role of the PID and computed-torque bandwidths.
+    the role of the PID and computed-torque bandwidths. The gains solve the
+    Riccati equation of the linearisation at each schedule point
+    (:func:`lqr_gain`, python-control's ``lqr`` without its overhead).
 
     Returns
     -------
@@ -348,16 +402,14 @@ def lqr_schedule(params, ref, omega: float, every: int = 50) -> tuple[NDArray, N
         Times (s) of the schedule points.
     gains : ndarray (S, 2, 4)
     """
-    import control
-
     if omega <= 0:
         raise ValueError("omega must be positive")
-    A, B = reference_linearisation(params, ref)
+    index, points = schedule_points(ref, every)
+    A, B = reference_linearisation(params, points)
     m = np.diagonal(dynamics.mass_matrix(ref.q[0], params))
     Q = np.diag([omega**4, omega**4, omega**2, omega**2])
     R = np.diag(1.0 / m**2)
-    index = np.unique(np.r_[np.arange(0, len(A), every), len(A) - 1])
-    gains = np.array([control.lqr(A[i], B[i], Q, R)[0] for i in index])
+    gains = np.array([lqr_gain(A[i], B[i], Q, R) for i in range(len(index))])
     return ref.t[index], gains
 
 

@@ -1078,18 +1078,16 @@ def lqi_schedule(params, ref, omega: float, every: int = 50) -> tuple[NDArray, N
     ValueError
         If ``omega`` is not positive.
     """
-    import control
-
     from ..ts.augment import augment_matrices
-    from .controllers import reference_linearisation
+    from .controllers import lqr_gain, reference_linearisation, schedule_points
 
     if not omega > 0:
         raise ValueError("omega must be positive")
-    A, B = reference_linearisation(params, ref)
+    index, points = schedule_points(ref, every)
+    A, B = reference_linearisation(params, points)
     Aa, Ba = augment_matrices(A, B, np.eye(4)[:2])
     m = np.diagonal(dynamics.mass_matrix(ref.q[0], params))
     Q = np.diag([omega**6] * 2 + [omega**4] * 2 + [omega**2] * 2)
     R = np.diag(1.0 / m**2)
-    index = np.unique(np.r_[np.arange(0, len(A), every), len(A) - 1])
-    gains = np.array([control.lqr(Aa[i], Ba[i], Q, R)[0] for i in index])
+    gains = np.array([lqr_gain(Aa[i], Ba[i], Q, R) for i in range(len(index))])
     return ref.t[index], gains

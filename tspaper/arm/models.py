@@ -737,6 +737,11 @@ def tracking_error_model(
             [c, dynamics.inverse_mass_determinant(c, params.coefficients)], -1
         )
 
+    # The kernel computes them as the two mass premises of the gravity kind at
+    # the set point (0, 0), applied to the measured angles.
+    premises.kernel_premises = KernelPremises.gravity(
+        params.coefficients, (0.0, 0.0), 2
+    )
     base = sector_model(premises, bounds, matrices, TRACKING_PREMISES, None)
     limits = np.r_[np.full(o, np.inf), lim]
     return TrackingErrorModel(
