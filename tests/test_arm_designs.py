@@ -205,7 +205,10 @@ def test_scs_gives_the_same_verdicts_as_clarabel():
     a = lmi.design_pdc([A], 1.0, solver="CLARABEL")
     # SCS's own tolerances are eps_abs / eps_rel: ``eps`` is the LMI margin.
     b = lmi.design_pdc(
-        [A], 1.0, solver="SCS", eps_abs=1e-9, eps_rel=1e-9, max_iters=200_000
+        [A],
+        1.0,
+        solver="SCS",
+        solver_options={"eps_abs": 1e-9, "eps_rel": 1e-9, "max_iters": 200_000},
     )
     assert a.report.certified and b.report.certified
     # The objective trace(X) fixes X (strictly convex in this case); the M_i,

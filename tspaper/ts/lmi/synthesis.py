@@ -22,7 +22,7 @@ Otherwise (input bounds, ellipsoids) X ⪰ EPS_SCALED·I and strict blocks
 from __future__ import annotations
 
 import time as _time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -47,7 +47,9 @@ __all__ = [
     "design_pdc",
     "try_design",
     "max_decay_rate",
+    "DecayRateSearch",
     "constraint_blocks",
+    "FALLBACK_SOLVERS",
     "EPS",
     "EPS_SCALED",
     "MARGIN",
@@ -62,6 +64,13 @@ EPS_SCALED = 1e-5
 MARGIN = 1e-2
 #: Tolerance of non-strict blocks (bounds) in the re-check, relative to the block's size.
 BOUND_TOL = 1e-7
+#: Solvers tried, in order, after a numerical failure (those installed, other than
+#: the problem's own), and the options they run with.
+FALLBACK_SOLVERS = ("CLARABEL", "SCS")
+FALLBACK_OPTIONS = {
+    "SCS": {"eps_abs": 1e-9, "eps_rel": 1e-9, "max_iters": 100_000},
+    "CLARABEL": {},
+}
 #: Objectives: minimise tr X, minimise the input bound μ², maximise the ellipsoid
 #: (the largest s with X ⪰ s·diag(l²), l the limits of an InsideBox), or none.
 OBJECTIVES = ("trace", "input_bound", "ellipsoid", "feasibility")
@@ -666,20 +675,42 @@ class PDCProblem:
             np.array([num(B) for _, B in self.vertices]),
         )
 
-    def _run(self, alpha: float, solver_options: dict) -> tuple[str, float]:
+    def _run(
+        self, alpha: float, solver_options: dict, solver: str | None = None
+    ) -> tuple[str, float]:
+        """Solve once at ``alpha``; a cold start unless the options ask otherwise.
+
+        The solver is set up afresh at every call (``warm_start=False``), so
+        that the outcome depends on the parameters only, never on what this
+        problem solved before (Clarabel reuses its factorisation and scaling
+        on a warm start).
+        """
         import cvxpy as cp
 
         if alpha < 0 or not np.isfinite(alpha):
             raise ValueError(f"alpha must be finite and non-negative, got {alpha}")
         self.decay.value = self._decay_value(alpha)
-        options = {**self.solver_options, **solver_options}
+        solver = self.solver if solver is None else solver
+        if solver == self.solver:
+            options = {**self.solver_options, **solver_options}
+        else:
+            options = dict(FALLBACK_OPTIONS.get(solver, {}))
+        options.setdefault("warm_start", False)
         t0 = _time.perf_counter()
         try:
-            self.problem.solve(solver=self.solver, **options)
+            self.problem.solve(solver=solver, **options)
             status = self.problem.status
         except cp.error.SolverError as err:
             status = f"solver_error: {err}"
         return status, _time.perf_counter() - t0
+
+    @property
+    def fallback_solvers(self) -> tuple[str, ...]:
+        """Installed solvers tried, in order, after a numerical failure of ``solver``."""
+        import cvxpy as cp
+
+        installed = set(cp.installed_solvers())
+        return tuple(s for s in FALLBACK_SOLVERS if s != self.solver and s in installed)
 
     def _extract(self, alpha, status, elapsed) -> PDCDesign:
         from .verify import verify
@@ -730,9 +761,13 @@ class PDCProblem:
         *,
         diagnose: bool = True,
         values: dict | None = None,
-        **solver_options,
+        fallback: bool = False,
+        solver_options: Mapping[str, Any] | None = None,
     ) -> PDCDesign:
         """Solve at decay rate ``alpha`` and return the verified design.
+
+        Every solve starts cold, so the outcome does not depend on what the
+        problem solved before.
 
         Parameters
         ----------
@@ -742,10 +777,20 @@ class PDCProblem:
             numerical failure and to name the violated blocks.
         values : dict, optional
             Values of the user parameters, by name.
+        fallback : bool
+            After a numerical failure (not a certificate of infeasibility),
+            solve again with each solver of :attr:`fallback_solvers` before
+            giving up; ``design.status`` then names the solver that
+            certified.
+        solver_options : mapping, optional
+            Options for this solve's solver, over those of the problem.
 
         Raises
         ------
         InfeasibleLMI, LMINumericalError
+        TypeError
+            An unknown keyword argument (solver options go in
+            ``solver_options``).
         """
         known = self.parameters
         for name, v in (values or {}).items():
@@ -755,20 +800,30 @@ class PDCProblem:
                     f"{sorted(known) or 'none'}"
                 )
             known[name].value = v
-        status, elapsed = self._run(alpha, solver_options)
-        if status in ("optimal", "optimal_inaccurate"):
-            design = self._extract(alpha, status, elapsed)
-            if design.report.certified:
-                return design
-            name, lam = design.report.worst
-            reason = (
-                f"the solver's point fails the numpy re-check (block {name!r}: "
-                f"largest eigenvalue {lam:.3g})"
-            )
-        elif status.startswith("solver_error"):
-            reason = "the solver stopped with an error"
-        else:
-            reason = f"the solver returned {status!r}"
+        solver_options = dict(solver_options or {})
+        solvers = (self.solver,) + (self.fallback_solvers if fallback else ())
+        attempts = []
+        for solver in solvers:
+            status, elapsed = self._run(alpha, solver_options, solver)
+            attempts.append(solver if solver == self.solver else f"{solver}")
+            if status in ("optimal", "optimal_inaccurate"):
+                tag = status if solver == self.solver else f"{status} ({solver})"
+                design = self._extract(alpha, tag, elapsed)
+                if design.report.certified:
+                    return design
+                name, lam = design.report.worst
+                reason = (
+                    f"the solver's point fails the numpy re-check (block {name!r}: "
+                    f"largest eigenvalue {lam:.3g})"
+                )
+            elif status.startswith("solver_error"):
+                reason = "the solver stopped with an error"
+            else:
+                reason = f"the solver returned {status!r}"
+            if status == "infeasible":
+                break
+        if len(attempts) > 1:
+            reason += f" (solvers tried: {', '.join(attempts)})"
         if status == "infeasible" and not diagnose:
             raise InfeasibleLMI(
                 status, [], float("nan"), "not diagnosed (diagnose=False)"
@@ -818,13 +873,20 @@ class PDCProblem:
         *,
         diagnose: bool = False,
         values: dict | None = None,
-        **solver_options,
+        fallback: bool = False,
+        solver_options: Mapping[str, Any] | None = None,
     ) -> Outcome:
         """As :meth:`solve`, but return an :class:`Outcome` instead of raising."""
         try:
             return Outcome(
                 "certified",
-                self.solve(alpha, diagnose=diagnose, values=values, **solver_options),
+                self.solve(
+                    alpha,
+                    diagnose=diagnose,
+                    values=values,
+                    fallback=fallback,
+                    solver_options=solver_options,
+                ),
             )
         except InfeasibleLMI as err:
             return Outcome("infeasible", None, err)
@@ -939,20 +1001,53 @@ def try_design(system, alpha: float = 0.0, **kwargs) -> Outcome:
     return prob.try_solve(alpha, **rest)
 
 
+@dataclass(frozen=True)
+class DecayRateSearch:
+    """Result of :func:`max_decay_rate`; unpacks as ``design, history``.
+
+    Attributes
+    ----------
+    design : PDCDesign
+        The certified design at the largest α found.
+    history : list of (alpha, status)
+        Every trial in order, with its outcome after the retries.
+    rescued : tuple of float
+        Trial α at which the first solve failed numerically and a retry
+        (another solver) certified.
+    failed : tuple of float
+        Trial α that stayed numerical failures after every retry; each was
+        counted as "not certified", so the bracket is proven only where
+        this is empty.
+    """
+
+    design: PDCDesign
+    history: list
+    rescued: tuple = ()
+    failed: tuple = ()
+
+    @property
+    def alpha(self) -> float:
+        """The largest certified decay rate found."""
+        return self.design.alpha
+
+    def __iter__(self):
+        return iter((self.design, self.history))
+
+
 def max_decay_rate(
     system, *, alpha_max: float = 100.0, tol: float = 1e-3, **kwargs
-) -> tuple[PDCDesign, list[tuple[float, str]]]:
+) -> DecayRateSearch:
     """Largest certified decay rate, by bisection on α (compiled once).
 
-    A numerical failure at a trial α counts as "not certified" when the
-    bracket is narrowed, so the result is the largest α *certified*, not a
-    proven supremum; ``history`` records every outcome.
+    Each trial starts cold; a numerical failure is retried with the other
+    installed solvers (:attr:`PDCProblem.fallback_solvers`) before it
+    counts as "not certified". The result is the largest α *certified*;
+    it brackets the supremum of the conditions when ``failed`` is empty.
 
     Returns
     -------
-    design : PDCDesign
-        The certified design at the largest α found.
-    history : list of (alpha, outcome status)
+    DecayRateSearch
+        ``design, history = max_decay_rate(...)`` still works.
 
     Raises
     ------
@@ -962,11 +1057,17 @@ def max_decay_rate(
         If ``alpha_max`` itself is certified.
     """
     prob, rest = _problem(system, dict(kwargs))
-    history = []
+    rest.setdefault("fallback", True)
+    attempt_kw = {k: v for k, v in rest.items() if k != "diagnose"}
+    history, rescued, failed = [], [], []
 
     def attempt(a):
-        out = prob.try_solve(a, **rest)
+        out = prob.try_solve(a, **attempt_kw)
         history.append((a, out.status))
+        if out.certified and "(" in out.design.status:
+            rescued.append(a)
+        if out.status == "numerical failure":
+            failed.append(a)
         return out.design
 
     best = attempt(0.0)
@@ -983,4 +1084,4 @@ def max_decay_rate(
             hi = mid
         else:
             lo, best = mid, d
-    return best, history
+    return DecayRateSearch(best, history, tuple(rescued), tuple(failed))
