@@ -1,8 +1,9 @@
 """The relaxation registry: nesting on a literature benchmark, and every certificate re-verified.
 
-The relaxations are ordered by generality: each one's conditions hold
-whenever those of the previous one do (see tspaper.ts.lmi.relaxations), so
-the set of certified points can only grow along the list.
+The relaxations are partially ordered: for each proved inclusion of
+tspaper.ts.lmi.relaxations.INCLUSIONS the stronger one's conditions hold
+whenever the weaker one's do, so its certified points contain the weaker
+one's. Tuan and Kim–Lee are not nested (tests/test_ts_lmi_lattice.py).
 """
 
 import warnings
@@ -20,10 +21,11 @@ pytestmark = [
 ]
 
 ORDER = ("wtg", "tuan", "kim-lee", "liu-zhang", "fang")
+NESTED = lmi.relaxations.INCLUSIONS
 STATUSES = ("certified", "infeasible", "numerical failure")
 
 
-def test_registry_lists_the_relaxations_in_increasing_generality():
+def test_registry_lists_the_five_relaxations():
     assert tuple(lmi.RELAXATIONS) == ORDER
     assert all(r.citation for r in lmi.RELAXATIONS.values())
 
@@ -92,7 +94,7 @@ def test_fang_grid_outcomes_are_classified(grid, record_property):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("weaker, stronger", list(zip(ORDER, ORDER[1:])))
+@pytest.mark.parametrize("weaker, stronger", NESTED)
 def test_certified_points_are_nested(grid, weaker, stronger):
     w, s = grid[weaker][1], grid[stronger][1]
     violations = [
@@ -134,7 +136,7 @@ def test_designs_of_every_relaxation_re_verify(relaxation, system, alpha):
     assert check.worst < 0, check.where
 
 
-@pytest.mark.parametrize("weaker, stronger", list(zip(ORDER, ORDER[1:])))
+@pytest.mark.parametrize("weaker, stronger", NESTED)
 def test_decay_rates_certified_on_the_pendulum_are_nested(weaker, stronger):
     # On the Fang grid WTG and Tuan certify nothing, so their nesting is
     # vacuous there; on the pendulum with a gain bound they certify a range

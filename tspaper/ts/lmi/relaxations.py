@@ -25,6 +25,43 @@ the general ones. Each function takes
 
 and returns the blocks that must all be negative definite, keyed by a
 1-based label.
+
+The lattice
+-----------
+Relaxation R₁ is *contained in* R₂ (R₁ ⊆ R₂) when, for any blocks Υ_ij,
+R₂'s LMIs are feasible whenever R₁'s are; then every design R₁ certifies,
+R₂ certifies too. The relaxations are partially ordered, not totally:
+:data:`INCLUSIONS` lists the proved covering pairs, and
+
+    wtg ⊆ tuan,   wtg ⊆ kim-lee ⊆ liu-zhang ⊆ fang,
+
+with tuan and kim-lee not nested either way. Proofs, each block of the
+weaker relaxation giving those of the stronger (δ > 0 small):
+
+- wtg ⊆ tuan: 2/(r−1) Υ_ii + (Υ_ij + Υ_ji) is a sum of two blocks of wtg,
+  each ≺ 0 (no slack).
+- wtg ⊆ kim-lee: X_ii = Υ_ii/2 and X_ij = 0 (i ≠ j). Then Υ_ii ≺ Υ_ii/2
+  because Υ_ii ≺ 0, Υ_ij + Υ_ji ≺ 0 = 2 X_ij, and [X_ij] =
+  diag(Υ_ii/2) ≺ 0.
+- kim-lee ⊆ liu-zhang: a symmetric X_ij is a full one, and
+  X_ij + X_ijᵀ = 2 X_ij.
+- liu-zhang ⊆ fang: X_ijl = X_ij for every l. A multiset {i, i, i} gives
+  Υ_ii − X_ii ≺ 0; {i, i, j} gives (Υ_ii − X_ii) + (Υ_ij + Υ_ji − X_ij −
+  X_ijᵀ) ≺ 0; {i, j, l} distinct gives the sum of the three pair blocks of
+  i, j, l, each ≺ 0; and [X_ijl]_{i,j} = [X_ij] ≺ 0 for every l.
+
+Not nested (the counterexamples are tests, tests/test_ts_lmi_lattice.py):
+
+- kim-lee ⊄ tuan (hence liu-zhang, fang ⊄ tuan): r = 2, 1 × 1 blocks
+  Υ_11 = −1, Υ_22 = −4, Υ_12 = Υ_21 = 1.5. Tuan's 2Υ_11 + Υ_12 + Υ_21 = 1
+  is not negative; kim-lee holds with X_11 = −0.9, X_22 = −3.9, X_12 = 1.6.
+  On a system: Fang et al.'s Example 1 at a = 2, b = 1, α = 0.
+- tuan ⊄ kim-lee: the two-rule ``TWO`` system of the tests with
+  ‖F_i‖ <= 7 at α = 1.634: tuan certifies, kim-lee's phase-one value is
+  positive.
+- tuan versus liu-zhang and fang: no inclusion is proved, and no
+  counterexample was found (random 2 × 2 blocks with r = 2 and 3 pushed to
+  Tuan's boundary); treat them as not known to be nested.
 """
 
 from __future__ import annotations
@@ -41,6 +78,8 @@ __all__ = [
     "register",
     "get_relaxation",
     "relax_family",
+    "INCLUSIONS",
+    "contains",
 ]
 
 Block = Any
@@ -69,8 +108,17 @@ class Relaxation:
     products: bool = False
 
 
-#: Registered relaxations, by name, in increasing order of generality.
+#: Registered relaxations, by name (registration order; the order of containment
+#: is partial: see :data:`INCLUSIONS`).
 RELAXATIONS: dict[str, Relaxation] = {}
+#: Proved covering pairs (weaker, stronger): the stronger's LMIs are feasible
+#: whenever the weaker's are (proofs in the module docstring).
+INCLUSIONS: tuple[tuple[str, str], ...] = (
+    ("wtg", "tuan"),
+    ("wtg", "kim-lee"),
+    ("kim-lee", "liu-zhang"),
+    ("liu-zhang", "fang"),
+)
 #: Relaxations that hold only for product memberships (sector-nonlinearity models).
 PRODUCT_RELAXATIONS: dict[str, Relaxation] = {}
 
@@ -99,6 +147,25 @@ def get_relaxation(name: str) -> Relaxation:
             f"for product memberships: {', '.join(PRODUCT_RELAXATIONS)}"
         )
     return found
+
+
+def contains(weaker: str, stronger: str) -> bool:
+    """Tell whether ``weaker`` ⊆ ``stronger`` is proved (through :data:`INCLUSIONS`).
+
+    Examples
+    --------
+    >>> contains("wtg", "fang"), contains("tuan", "kim-lee"), contains("fang", "fang")
+    (True, False, True)
+    """
+    get_relaxation(weaker), get_relaxation(stronger)
+    reached, frontier = {weaker}, [weaker]
+    while frontier:
+        a = frontier.pop()
+        for w, s in INCLUSIONS:
+            if w == a and s not in reached:
+                reached.add(s)
+                frontier.append(s)
+    return stronger in reached
 
 
 def relax_family(
@@ -138,8 +205,8 @@ def tuan(Y, r, k, ops, prefix=""):
 
     Tuan et al. (Theorem 2.2) show that these imply the double sum for all
     memberships; the proof uses Σ_i h_i² ≥ 1/r. It contains "wtg"
-    (its conditions hold whenever those of "wtg" do). With r = 1 only
-    Υ_11 ≺ 0 remains.
+    (its conditions hold whenever those of "wtg" do) but is not nested with
+    "kim-lee" (see the module docstring). With r = 1 only Υ_11 ≺ 0 remains.
     """
     out = {f"ii {i + 1}": Y(i, i) for i in range(r)}
     if r == 1:
