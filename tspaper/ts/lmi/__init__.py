@@ -1,10 +1,13 @@
 """PDC synthesis by LMIs: relaxations, constraints, outcomes and checks.
 
 Submodules: :mod:`.blocks` (the pair families), :mod:`.relaxations` (a
-registry), :mod:`.constraints`, :mod:`.synthesis`, :mod:`.diagnostics`,
-:mod:`.verify`. cvxpy is imported only when a problem is built.
+registry), :mod:`.constraints`, :mod:`.performance` (L2 gain, guaranteed
+cost), :mod:`.synthesis`, :mod:`.analysis` (given gains or the open loop),
+:mod:`.diagnostics`, :mod:`.verify`. cvxpy is imported only when a problem
+is built.
 """
 
+from .analysis import L2GainBound, common_lyapunov, l2_gain
 from .constraints import (
     ConicSector,
     Constraint,
@@ -30,10 +33,13 @@ from .diagnostics import (
     pairwise_feasibility,
     phase_one,
 )
+from .performance import GuaranteedCost, L2Gain
 from .relaxations import (
+    INCLUSIONS,
     PRODUCT_RELAXATIONS,
     RELAXATIONS,
     Relaxation,
+    contains,
     get_relaxation,
     register,
 )
@@ -77,6 +83,11 @@ __all__ = [
     "ContainsPoints",
     "ContainsBox",
     "InsideBox",
+    "L2Gain",
+    "GuaranteedCost",
+    "common_lyapunov",
+    "l2_gain",
+    "L2GainBound",
     "DescriptorModel",
     "DescriptorDesign",
     "design_descriptor_pdc",
@@ -89,6 +100,8 @@ __all__ = [
     "input_singularity",
     "RELAXATIONS",
     "PRODUCT_RELAXATIONS",
+    "INCLUSIONS",
+    "contains",
     "Relaxation",
     "get_relaxation",
     "register",

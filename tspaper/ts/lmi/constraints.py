@@ -69,6 +69,15 @@ class Constraint:
         """Return the constraint with the values of its parameters substituted."""
         return self
 
+    def bound_blocks(self, ctx: Any) -> dict[str, Any]:
+        """Return blocks that must be negative semidefinite whatever ``strict`` is.
+
+        None by default; a strict constraint with a bound (as
+        :class:`~tspaper.ts.lmi.performance.GuaranteedCost` with ``x0``)
+        returns it here.
+        """
+        return {}
+
 
 @dataclass(frozen=True)
 class DiskPoles(Constraint):

@@ -116,7 +116,12 @@ def phase_one(prob: PDCProblem, alpha: float) -> PhaseOne:
     A, B = prob._numeric_vertices()
     ops = AffineOps()
     X = ops.variable("X", (n, n), symmetric=True)
-    M = [ops.variable(f"M{i + 1}", (m, n)) for i in range(r)]
+    gains = getattr(prob, "gains", None)
+    M = (
+        [ops.variable(f"M{i + 1}", (m, n)) for i in range(r)]
+        if gains is None
+        else [Fi @ X for Fi in gains]
+    )
     gamma = _gamma(ops, prob.uncertainty, prob.multiplier)
     vars_ = Vars(X, M, gamma, prob._decay_value(alpha))
     problem, ops, ctx = _phase_one_problem(

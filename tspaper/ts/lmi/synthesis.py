@@ -73,7 +73,9 @@ FALLBACK_OPTIONS = {
 }
 #: Objectives: minimise tr X, minimise the input bound μ², maximise the ellipsoid
 #: (the largest s with X ⪰ s·diag(l²), l the limits of an InsideBox), or none.
-OBJECTIVES = ("trace", "input_bound", "ellipsoid", "feasibility")
+#: "l2_gain" minimises the γ of an L2Gain(gamma=None), "cost" the bound t of a
+#: GuaranteedCost(x0=...).
+OBJECTIVES = ("trace", "input_bound", "ellipsoid", "feasibility", "l2_gain", "cost")
 
 
 class InfeasibleLMI(RuntimeError):
@@ -261,6 +263,18 @@ class PDCDesign:
         return None if mu2 is None else float(np.sqrt(max(float(mu2), 0.0)))
 
     @property
+    def l2_gain(self) -> float | None:
+        """The least γ of an L2Gain with ``gamma=None``; None without one."""
+        g = self.slack.get("l2_gain")
+        return None if g is None else float(g)
+
+    @property
+    def cost_bound(self) -> float | None:
+        """The bound t >= x0ᵀ X⁻¹ x0 of a GuaranteedCost with x0; None without."""
+        t = self.slack.get("cost")
+        return None if t is None else float(t)
+
+    @property
     def vertices(self) -> list[tuple[NDArray, NDArray]]:
         """The vertex systems as a list of pairs (A_i, B_i)."""
         return list(zip(self.A, self.B))
@@ -436,7 +450,25 @@ def constraint_blocks(ctx: object, uncertainty, constraints) -> tuple[dict, dict
     bounds = {}
     for c in constraints:
         (strict if c.strict else bounds).update(c.blocks(ctx))
+        bounds.update(c.bound_blocks(ctx))
     return strict, bounds
+
+
+def _check_gains(gains, r: int, m: int, n: int) -> NDArray | None:
+    """Return the given gains as an (r, m, n) float array, or None."""
+    if gains is None:
+        return None
+    F = np.asarray(gains)
+    if np.iscomplexobj(F):
+        raise ValueError("gains must be real")
+    F = np.asarray(F, float)
+    if F.shape != (r, m, n):
+        raise ValueError(
+            f"gains must have shape ({r}, {m}, {n}) (r, m, n), got {F.shape}"
+        )
+    if not np.all(np.isfinite(F)):
+        raise ValueError("gains have a non-finite entry (NaN or inf)")
+    return F
 
 
 def _product_memberships(model, r: int) -> bool:
@@ -485,9 +517,13 @@ class PDCProblem:
     shape : sequence of float, optional
         Semi-axes l of the ellipsoid diag(l²) that objective "ellipsoid"
         scales up; by default the InsideBox limits.
-    solver_options : dict, optional
+    solver_options : mapping, optional
         Options passed to the solver at every solve (those given to
         :meth:`solve` override them).
+    gains : array_like (r, m, n), optional
+        Given PDC gains F_j: M_j = F_j X is then fixed by X, and the
+        problem is an analysis of the closed loop (see
+        :func:`tspaper.ts.lmi.analysis.common_lyapunov`).
 
     A relaxation of :data:`tspaper.ts.lmi.relaxations.PRODUCT_RELAXATIONS`
     needs a :class:`~tspaper.ts.sector.SectorModel`, whose memberships are
@@ -507,7 +543,8 @@ class PDCProblem:
         solver: str = "CLARABEL",
         margin: float | None = None,
         shape: Sequence[float] | None = None,
-        solver_options: dict | None = None,
+        solver_options: Mapping[str, Any] | None = None,
+        gains: ArrayLike | None = None,
     ):
         import cvxpy as cp
 
@@ -561,6 +598,7 @@ class PDCProblem:
             )
 
         r = len(vertices)
+        self.gains = _check_gains(gains, r, m, n)
         self.decay = cp.Parameter(nonneg=True, name="decay")
         numeric = not any(_is_expression(a) for pair in self.vertices for a in pair)
         self.ops = AffineOps() if numeric else CvxpyOps()
@@ -598,6 +636,15 @@ class PDCProblem:
             goal = cp.Minimize(cp.trace(X))
         elif objective == "input_bound":
             goal = cp.Minimize(cp.sum(expr(ctx.scalars["mu2"])))
+        elif objective in ("l2_gain", "cost"):
+            if objective not in ctx.scalars:
+                need = (
+                    "an L2Gain(gamma=None)"
+                    if objective == "l2_gain"
+                    else "a GuaranteedCost with x0"
+                )
+                raise ValueError(f"objective {objective!r} needs {need} constraint")
+            goal = cp.Minimize(cp.sum(expr(ctx.scalars[objective])))
         elif objective == "ellipsoid":
             # Largest copy of the box-shaped ellipsoid diag(l²) inside E: X ⪰ s·diag(l²).
             box = next(c for c in self.constraints if isinstance(c, InsideBox))
@@ -619,7 +666,11 @@ class PDCProblem:
         if numeric:
             ops = self.ops
             X = ops.variable("X", (n, n), symmetric=True)
-            M = [ops.variable(f"M{i + 1}", (m, n)) for i in range(r)]
+            M = (
+                [ops.variable(f"M{i + 1}", (m, n)) for i in range(r)]
+                if self.gains is None
+                else [Fi @ X for Fi in self.gains]
+            )
             g = None
             if q:
                 g = ops.variable(
@@ -632,7 +683,11 @@ class PDCProblem:
             )
             return Vars(X, M, gamma, ops.decay_ref), g
         X = cp.Variable((n, n), symmetric=True, name="X")
-        M = [cp.Variable((m, n), name=f"M{i + 1}") for i in range(r)]
+        M = (
+            [cp.Variable((m, n), name=f"M{i + 1}") for i in range(r)]
+            if self.gains is None
+            else [Fi @ X for Fi in self.gains]
+        )
         g = None
         if q:
             g = cp.Variable(
@@ -718,10 +773,14 @@ class PDCProblem:
         A, B = self._numeric_vertices()
         X = np.asarray(self.vars.X.value, float)
         X = (X + X.T) / 2
-        M = np.array([np.asarray(Mi.value, float) for Mi in self.vars.M])
-        F = np.linalg.solve(X, M.transpose(0, 2, 1)).transpose(
-            0, 2, 1
-        )  # M X⁻¹, X symmetric
+        if self.gains is None:
+            M = np.array([np.asarray(Mi.value, float) for Mi in self.vars.M])
+            F = np.linalg.solve(X, M.transpose(0, 2, 1)).transpose(
+                0, 2, 1
+            )  # M X⁻¹, X symmetric
+        else:
+            F = self.gains.copy()
+            M = F @ X
         if self._gamma_var is None:
             gamma = np.zeros(0)
         else:
@@ -934,6 +993,7 @@ def _problem(system, kwargs) -> tuple[PDCProblem, dict]:
         "margin",
         "shape",
         "solver_options",
+        "gains",
     )
     opts = {k: kwargs.pop(k) for k in keys if k in kwargs}
     gain_bound = kwargs.pop("gain_bound", None)
