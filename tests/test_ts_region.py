@@ -22,7 +22,9 @@ def test_samples_are_inside_and_deterministic():
     assert not r.contains([0.0, 0.0, 0.6])
 
 
-@pytest.mark.parametrize("box", [[[1.0, 0.0]], [[0.0, np.inf]], [0.0, 1.0]])
+@pytest.mark.parametrize(
+    "box", [[[1.0, 0.0]], [[0.0, np.nan]], [[np.inf, np.inf]], [0.0, 1.0]]
+)
 def test_invalid_boxes_are_rejected(box):
     with pytest.raises(ValueError):
         Region(np.array(box))

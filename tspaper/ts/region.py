@@ -40,7 +40,10 @@ class Region:
     Parameters
     ----------
     box : array_like, shape (n, 2)
-        Lower and upper bound of each state component.
+        Lower and upper bound of each state component; ±inf leaves a side
+        unbounded (then :meth:`sample` and :meth:`corners`, which need a
+        finite box, raise ValueError, and so does any constraint built on
+        them, as :class:`~tspaper.ts.lmi.constraints.ContainsBox`).
     name : str
         Label used in reports.
 
@@ -51,6 +54,8 @@ class Region:
     [[-1.0, 1.0], [-2.0, 2.0]]
     >>> bool(r.contains([0.5, -2.0]))
     True
+    >>> bool(Region([[-1.0, 1.0], [-np.inf, np.inf]]).contains([0.5, 1e9]))
+    True
     """
 
     box: NDArray
@@ -60,8 +65,10 @@ class Region:
         box = np.array(self.box, dtype=float)
         if box.ndim != 2 or box.shape[1] != 2:
             raise ValueError(f"box must have shape (n, 2), got {box.shape}")
-        if not np.all(np.isfinite(box)):
-            raise ValueError("box bounds must be finite")
+        if np.any(np.isnan(box)):
+            raise ValueError("box bounds must not be NaN")
+        if np.any(box[:, 0] == np.inf) or np.any(box[:, 1] == -np.inf):
+            raise ValueError("a lower bound cannot be +inf, nor an upper bound -inf")
         if np.any(box[:, 0] > box[:, 1]):
             raise ValueError("box lower bounds must not exceed upper bounds")
         box.setflags(write=False)
@@ -85,17 +92,33 @@ class Region:
         """Whether the box is symmetric about the origin."""
         return bool(np.allclose(self.box[:, 0], -self.box[:, 1]))
 
+    @property
+    def is_finite(self) -> bool:
+        """Whether every bound is finite."""
+        return bool(np.all(np.isfinite(self.box)))
+
+    def _require_finite(self, what: str) -> None:
+        if not self.is_finite:
+            unbounded = [k + 1 for k in np.nonzero(~np.isfinite(self.box).all(1))[0]]
+            raise ValueError(
+                f"{what} needs a finite box; region {self.name!r} is unbounded "
+                f"in x{', x'.join(map(str, unbounded))}"
+            )
+
     def contains(self, x: ArrayLike, rtol: float = 1e-12) -> NDArray:
         """Boolean mask: which states lie in the box (to a relative ``rtol``)."""
         x = np.asarray(x, dtype=float)
-        slack = rtol * np.maximum(1.0, np.abs(self.box).max(axis=1))
+        finite = np.where(np.isfinite(self.box), np.abs(self.box), 0.0)
+        slack = rtol * np.maximum(1.0, finite.max(axis=1))
         return np.all((x >= self.box[:, 0] - slack) & (x <= self.box[:, 1] + slack), -1)
 
     def sample(self, n: int, seed: int = 0) -> NDArray:
         """``n`` states drawn uniformly from the box (deterministic in ``seed``)."""
+        self._require_finite("sample")
         rng = np.random.default_rng(seed)
         return rng.uniform(self.box[:, 0], self.box[:, 1], size=(n, len(self.box)))
 
     def corners(self) -> NDArray:
         """All 2^n corners of the box, shape (2^n, n), in :func:`vertex_bits` order."""
+        self._require_finite("corners")
         return np.where(vertex_bits(self.dim) == 1, self.box[:, 1], self.box[:, 0])

@@ -177,13 +177,14 @@ def sector_model(
     Parameters
     ----------
     premises : callable
-        x (..., n) -> z (..., p).
+        x (..., n) -> z (..., p), or one state x (n,) -> z (p,) (then lifted
+        to batches, row by row).
     bounds : array_like, shape (p, 2)
         [min, max] of each premise over the region of interest.
     matrices : callable
-        z (..., p) -> (A (..., n, n), B (..., n, m)); must be affine in each
-        premise separately (multi-affine), which product memberships
-        interpolate exactly.
+        z (..., p) -> (A (..., n, n), B (..., n, m)), or one z (p,) ->
+        (A (n, n), B (n, m)); must be affine in each premise separately
+        (multi-affine), which product memberships interpolate exactly.
     names : sequence of str, optional
     region : Region, optional
 
@@ -218,13 +219,86 @@ def sector_model(
         raise ValueError("bounds must be finite with min <= max")
     p = len(bounds)
     names = tuple(names) if names is not None else tuple(f"z{j + 1}" for j in range(p))
+    matrices = _batched_matrices(matrices, bounds)
     check_multiaffine(matrices, bounds)
     bits = vertex_bits(p)
     zv = np.where(bits == 1, bounds[:, 1], bounds[:, 0])
     A, B = matrices(zv)
+    premises = _batched_premises(premises, np.shape(A)[-1], p, region)
     return SectorModel(
         np.asarray(A, float), np.asarray(B, float), bounds, premises, names, region
     )
+
+
+def _over_rows(f, out_shape):
+    """Lift f of one point (d,) to points (..., d), stacking each output."""
+
+    def lifted(v):
+        v = np.asarray(v, float)
+        flat = v.reshape(-1, v.shape[-1])
+        rows = [f(vk) for vk in flat]
+        if isinstance(rows[0], tuple):
+            return tuple(
+                np.stack([np.asarray(r[k], float) for r in rows]).reshape(
+                    v.shape[:-1] + np.shape(rows[0][k])
+                )
+                for k in range(len(rows[0]))
+            )
+        return np.stack(
+            [np.reshape(np.asarray(r, float), out_shape) for r in rows]
+        ).reshape(v.shape[:-1] + out_shape)
+
+    lifted.__wrapped__ = f
+    return lifted
+
+
+def _agrees(batch_out, single_outs) -> bool:
+    """Whether a batched call returned the stacked outputs of single calls."""
+    try:
+        if isinstance(single_outs[0], tuple):
+            return all(
+                np.allclose(
+                    np.asarray(batch_out[k], float),
+                    np.stack([np.asarray(o[k], float) for o in single_outs]),
+                )
+                for k in range(len(single_outs[0]))
+            )
+        stacked = np.stack([np.asarray(o, float).reshape(-1) for o in single_outs])
+        return np.allclose(np.asarray(batch_out, float).reshape(stacked.shape), stacked)
+    except (ValueError, TypeError, IndexError):
+        return False
+
+
+def _batched_matrices(matrices, bounds):
+    """Return ``matrices`` if it takes batches z (..., p), else its row-wise lift."""
+    rng = np.random.default_rng(7)
+    z = rng.uniform(bounds[:, 0], bounds[:, 1], size=(3, len(bounds)))
+    singles = [tuple(matrices(zk)) for zk in z]
+    try:
+        batch = tuple(matrices(z))
+    except Exception:  # an unbatched callable may fail in any way on a batch
+        return _over_rows(matrices, None)
+    return matrices if _agrees(batch, singles) else _over_rows(matrices, None)
+
+
+def _batched_premises(premises, n, p, region):
+    """Return ``premises`` if it takes batches x (..., n), else its row-wise lift."""
+    rng = np.random.default_rng(7)
+    if region is not None and region.is_finite:
+        x = region.sample(3, seed=7)
+    else:
+        x = 0.1 * rng.standard_normal((3, n))
+    try:
+        singles = [np.reshape(np.asarray(premises(xk), float), (p,)) for xk in x]
+    except Exception:  # a batched-only callable: keep it as it is
+        return premises
+    try:
+        batch = premises(x)
+    except Exception:
+        return _over_rows(premises, (p,))
+    if np.shape(batch) == (3, p) and _agrees(batch, singles):
+        return premises
+    return _over_rows(premises, (p,))
 
 
 def check_multiaffine(matrices, bounds, trials: int = 3) -> None:

@@ -143,6 +143,13 @@ class ConicSector(Constraint):
         return ctx.relax(fam, "cone")
 
 
+def _check_positive(value, what: str) -> None:
+    """Raise ValueError unless ``value`` is a real, finite, positive number."""
+    v = np.asarray(value)
+    if np.iscomplexobj(v) or v.ndim != 0 or not np.isfinite(v) or not float(v) > 0:
+        raise ValueError(f"{what} must be a positive finite real number, got {value!r}")
+
+
 def _as_points(points: ArrayLike, n: int) -> np.ndarray:
     pts = np.atleast_2d(np.asarray(points, float))
     if pts.shape[1] != n or not np.all(np.isfinite(pts)):
@@ -196,6 +203,11 @@ class InputBound(Constraint):
     x0: Any = None
     weights: Any = None
     scale: str | None = None
+
+    def __post_init__(self):
+        if self.mu is not None:
+            for v in np.ravel(np.asarray(self.mu)):
+                _check_positive(v, "InputBound: mu")
 
     def bind(self, values: dict) -> InputBound:
         """Return the bound with θ = ``values[scale]`` folded into μ."""
@@ -269,6 +281,9 @@ class GainBound(Constraint):
 
     mu: float
 
+    def __post_init__(self):
+        _check_positive(self.mu, "GainBound: mu")
+
     def blocks(self, ctx):
         """Return I − X ("X >= I") and −[[X, M_iᵀ], [M_i, μ² I]] ("gain rule i")."""
         X, ops = ctx.vars.X, ctx.ops
@@ -287,6 +302,9 @@ class OutputBound(Constraint):
 
     C: Any
     mu: float
+
+    def __post_init__(self):
+        _check_positive(self.mu, "OutputBound: mu")
 
     def blocks(self, ctx):
         """Return the one block −[[X, X Cᵀ], [C X, μ² I]], named "output"."""

@@ -279,16 +279,43 @@ class PDCDesign:
         """The vertex systems as a list of pairs (A_i, B_i)."""
         return list(zip(self.A, self.B))
 
-    def gain(self, x: ArrayLike) -> NDArray:
-        """Blended gain Σ h_i(x) F_i, shape (..., m, n)."""
-        if self.model is None:
-            raise ValueError("this design has no model to compute memberships")
-        return np.tensordot(self.model.memberships(x), self.F, axes=(-1, 0))
+    def gain(self, x: ArrayLike, memberships: ArrayLike | None = None) -> NDArray:
+        """Blended gain Σ h_i F_i, shape (..., m, n).
 
-    def control(self, x: ArrayLike) -> NDArray:
-        """U = −Σ h_i(x) F_i x, with the memberships of ``model``."""
+        The memberships h are ``memberships`` (shape (..., r), on the
+        simplex) if given, else those of ``model`` at x.
+        """
+        if memberships is None:
+            if self.model is None:
+                raise ValueError(
+                    "this design has no model to compute memberships: pass "
+                    "memberships=h (shape (..., r)) or design from a SectorModel"
+                )
+            h = self.model.memberships(x)
+        else:
+            h = np.asarray(memberships, float)
+            if h.shape[-1:] != (self.rules,):
+                raise ValueError(
+                    f"memberships must have {self.rules} entries on the last "
+                    f"axis, got shape {h.shape}"
+                )
+            if np.any(h < -1e-12) or not np.allclose(h.sum(-1), 1.0, atol=1e-9):
+                raise ValueError("memberships must be non-negative and sum to 1")
+        return np.tensordot(h, self.F, axes=(-1, 0))
+
+    def control(self, x: ArrayLike, memberships: ArrayLike | None = None) -> NDArray:
+        """U = −Σ h_i F_i x, with the given memberships h or those of ``model``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> A = np.array([[0.0, 1.0], [2.0, 0.0]]); B = np.array([[0.0], [1.0]])
+        >>> d = design_pdc([(A, B), (A, 2 * B)], 0.5)
+        >>> d.control([0.1, 0.0], memberships=[0.5, 0.5]).shape
+        (1,)
+        """
         x = np.asarray(x, float)
-        return -np.einsum("...ij,...j->...i", self.gain(x), x)
+        return -np.einsum("...ij,...j->...i", self.gain(x, memberships), x)
 
     def control_law(self, memberships):
         """Return the PDC law x -> −Σ h_i(x) F_i x for a callable of memberships."""
@@ -329,8 +356,13 @@ def _check_inputs(
         raise ValueError("no vertex systems: give at least one (A_i, B_i)")
     n = m = None
     for i, pair in enumerate(vertices, start=1):
-        if len(pair) != 2:
-            raise ValueError(f"vertex {i}: expected a pair (A_i, B_i)")
+        if isinstance(pair, np.ndarray) or len(pair) != 2:
+            raise ValueError(
+                f"vertex {i}: expected a pair (A_i, B_i), got "
+                f"{'an array of shape ' + str(np.shape(pair)) if isinstance(pair, np.ndarray) else type(pair).__name__}"
+                "; for the stability of matrices A_i alone use "
+                "tspaper.ts.lmi.common_lyapunov([A1, A2, ...])"
+            )
         A, B = pair
         sa, sb = np.shape(A), np.shape(B)
         if len(sa) != 2 or sa[0] != sa[1]:
@@ -345,6 +377,8 @@ def _check_inputs(
                 f"({n}, {n}) and ({n}, {m}) as for vertex 1"
             )
         for name, mat in (("A", A), ("B", B)):
+            if not _is_expression(mat) and np.iscomplexobj(np.asarray(mat)):
+                raise ValueError(f"vertex {i}: {name} is complex; it must be real")
             if not _is_expression(mat) and not np.all(
                 np.isfinite(np.asarray(mat, float))
             ):
