@@ -277,6 +277,18 @@ def _tracking(integral: bool, name: str):
     return build
 
 
+def _tracking_cost(setup: Setup, knob: NDArray):
+    omegas = tuple(float(w) for w in np.atleast_1d(knob))
+    found = designs.tracking_cost_designs(setup.params, setup.path, omegas)
+    bad = sorted(w for w, d in found.items() if isinstance(d, Exception))
+    if bad:
+        raise ValueError(f"no certified guaranteed-cost design at omega = {bad}")
+    gains = np.stack([found[w].F for w in omegas])
+    return PDCTracking(
+        setup.params, gains, clipped_memberships(found[omegas[0]].model), name="ts+I LQ"
+    )
+
+
 def _ct_pid(setup: Setup, knob: NDArray):
     return ComputedTorque.with_pid(setup.params, np.asarray(knob, float)[:, None])
 
@@ -415,6 +427,15 @@ FAMILIES: dict[str, Family] = {
             _TRACKING_ALPHAS_I,
             None,
             _tracking(True, "ts+I"),
+        ),
+        Family(
+            "ts+I LQ",
+            "T-S PDC + integral, guaranteed cost, certified on the tracking error",
+            "τ_d, G(q), T-S error model",
+            "bandwidth ω (rad/s)",
+            designs.TRACKING_COST_OMEGAS,
+            None,
+            _tracking_cost,
         ),
         Family(
             "ts-err",

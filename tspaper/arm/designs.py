@@ -68,6 +68,10 @@ __all__ = [
     "CERTIFIED_ALPHA",
     "TRACKING_ALPHA",
     "TRACKING_GAIN_BOUND",
+    "TRACKING_COST_OMEGAS",
+    "lq_weights",
+    "tracking_cost_design",
+    "tracking_cost_designs",
     "TrackingDesign",
     "tracking_problem",
     "tracking_error_design",
@@ -887,7 +891,7 @@ class TrackingDesign:
         return bool(np.all(self.extents() <= self.model.limits * (1 + 1e-9)))
 
 
-def _tracking_lmis(model, budget) -> PDCProblem:
+def _tracking_lmis(model, budget, extra: tuple = ()) -> PDCProblem:
     """Build the tracking LMIs: pole disk, |v_k| <= budget_k and inside the region on E."""
     n = model.states
     return PDCProblem(
@@ -897,6 +901,7 @@ def _tracking_lmis(model, budget) -> PDCProblem:
             DiskPoles(*POLE_DISK),
             InputBound(mu=np.asarray(budget, float)),
             InsideBox(model.limits),
+            *extra,
         ],
         objective="ellipsoid",
         shape=TRACKING_SHAPE[6 - n :],
@@ -992,6 +997,85 @@ def tracking_error_designs(
 ) -> dict:
     """:func:`tracking_error_design` for several α: α -> design, or the exception."""
     return {a: _tracking_solve(params, path, float(a), bool(integral)) for a in alphas}
+
+
+#: Bandwidths (rad/s) of the guaranteed-cost tracking designs; the largest
+#: are where the LMIs stop being certified (tests/test_arm_tracking.py).
+TRACKING_COST_OMEGAS = tuple(np.round(np.geomspace(1.5, 7.5, 9), 6))
+
+
+def lq_weights(params, path: LPath, omega: float) -> tuple[NDArray, NDArray]:
+    """The LQI family's weights on ξ = (∫e, e, ė), divided by ω⁶.
+
+    Q = diag(1, 1, ω⁻², ω⁻², ω⁻⁴, ω⁻⁴), R = diag(m̄)⁻² / ω⁶, with m̄ the
+    diagonal of M at the path start: the weights of :func:`lqi_schedule`
+    over ω⁶, which give the same LQR gains.
+    """
+    if not omega > 0:
+        raise ValueError("omega must be positive")
+    q0 = path.reference(np.array([0.0]), params).q[0]
+    m = np.diagonal(dynamics.mass_matrix(q0, params))
+    Q = np.diag([1.0, 1.0, omega**-2, omega**-2, omega**-4, omega**-4])
+    return Q, np.diag(1.0 / m**2) / omega**6
+
+
+@lru_cache(maxsize=64)
+def _cost_solve(params, path: LPath, omega: float):
+    from scipy.linalg import solve_continuous_are
+
+    from ..ts.lmi import GuaranteedCost, InfeasibleLMI, LMINumericalError
+
+    prob, limit, ff, budget = _tracking_compiled(params, path, True)
+    model = prob.model
+    Q, R = lq_weights(params, path, omega)
+    # Scale the weights so that the LQ ellipsoid of the mean vertex,
+    # {ξ : c ξᵀ P ξ <= 1}, just reaches the error region: the cost blocks
+    # then act on the same scale as the region and torque constraints.
+    P = solve_continuous_are(model.A.mean(0), model.B.mean(0), Q, R)
+    extent2 = np.diag(np.linalg.inv(P))[2:]
+    c = float(np.max(extent2 / model.limits[2:] ** 2))
+    cost = GuaranteedCost(c * Q, c * R)
+    problem = _tracking_lmis(model, budget, extra=(cost,))
+    try:
+        pdc = problem.solve(REGULATOR_ALPHA)
+    except (InfeasibleLMI, LMINumericalError) as exc:
+        return exc
+    return TrackingDesign(pdc, limit, ff, budget, SAMPLE_PERIOD, 1.0)
+
+
+def tracking_cost_design(
+    params=PAPER_PARAMS, path: LPath = DEFAULT_PATH, omega: float = 4.0
+) -> TrackingDesign:
+    """Design a guaranteed-cost T-S tracking law with integral action, knob ω.
+
+    The LMIs of :func:`tracking_problem` (decay rate
+    :data:`REGULATOR_ALPHA`, pole disk, torque limits and the ellipsoid in
+    the error region, all with the model's proven mismatch bound) plus the
+    guaranteed cost :class:`tspaper.ts.lmi.GuaranteedCost` with the LQI
+    family's weights (:func:`lq_weights`, scaled to the region): the T-S
+    analogue of the LQI, whose gains it approaches on one rule. The cost
+    bound covers the nominal blends; the decay rate, the torque limits and
+    the region are certified with the mismatch. Each design is compiled and
+    solved once per (params, path, ω).
+
+    Raises
+    ------
+    InfeasibleLMI, LMINumericalError
+        If the LMIs are not certified at ``omega``.
+    """
+    design = _cost_solve(params, path, float(omega))
+    if isinstance(design, Exception):
+        raise design
+    return design
+
+
+def tracking_cost_designs(
+    params=PAPER_PARAMS,
+    path: LPath = DEFAULT_PATH,
+    omegas: tuple = TRACKING_COST_OMEGAS,
+) -> dict:
+    """:func:`tracking_cost_design` for several ω: ω -> design, or the exception."""
+    return {w: _cost_solve(params, path, float(w)) for w in omegas}
 
 
 def tracking_states(design: TrackingDesign, n: int = 4000, seed: int = 0) -> NDArray:
