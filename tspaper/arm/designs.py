@@ -1005,7 +1005,7 @@ TRACKING_COST_OMEGAS = tuple(np.round(np.geomspace(1.5, 7.5, 9), 6))
 
 
 def lq_weights(params, path: LPath, omega: float) -> tuple[NDArray, NDArray]:
-    """The LQI family's weights on ξ = (∫e, e, ė), divided by ω⁶.
+    """Return the LQI family's weights on ξ = (∫e, e, ė), divided by ω⁶.
 
     Q = diag(1, 1, ω⁻², ω⁻², ω⁻⁴, ω⁻⁴), R = diag(m̄)⁻² / ω⁶, with m̄ the
     diagonal of M at the path start: the weights of :func:`lqi_schedule`
