@@ -63,6 +63,18 @@ __all__ = [
     "PLANT_STEP",
     "fair_summary",
     "available_families",
+    "BASELINE_FAMILY",
+    "COSTS",
+    "TS_TRACKING_FAMILIES",
+    "frontier_ratios",
+    "best_ts_family",
+    "refined_grid",
+    "GridCheck",
+    "grid_check",
+    "gap_decomposition",
+    "tracking_design_of",
+    "SchedulingCheck",
+    "scheduling_check",
     "frontier_curve",
     "frontier_error",
     "FrontierRatio",
@@ -559,10 +571,14 @@ class Frontier:
     def best_within(self, budget: float, kind: str = "corrective_effort") -> int | None:
         """Index of the swept point with the least error among those costing <= ``budget``.
 
-        None if no point is within the budget.
+        Of equal errors the cheapest is taken, so the point is on the Pareto
+        front. None if no point is within the budget.
         """
-        ok = np.flatnonzero(self.cost(kind) <= budget)
-        return None if len(ok) == 0 else int(ok[np.argmin(self.error[ok])])
+        cost, err = self.cost(kind), self.error
+        ok = np.flatnonzero((cost <= budget) & np.isfinite(err))
+        if len(ok) == 0:
+            return None
+        return int(ok[np.lexsort((cost[ok], err[ok]))[0]])
 
 
 def run_families(
@@ -652,10 +668,14 @@ class FairComparison:
     frontiers : dict
         family -> :class:`Frontier`.
     knob : dict
-        Each family's operating point: its fixed value (printed or designed
-        gains), or its swept point with the least error within the budget.
+        Each family's operating point: its best Pareto point within the budget.
     runs : dict
         The runs of the operating points on the nominal arm, with trajectories.
+    reference : Reference
+        The sampled reference of the runs.
+    given : dict
+        family -> (knob, run) at the family's given value (printed gains,
+        the designed decay rate), for the families that have one.
     """
 
     level: float
@@ -663,6 +683,7 @@ class FairComparison:
     knob: dict
     runs: dict
     reference: object = None
+    given: dict = field(default_factory=dict)
 
     def tip_deviation(self, family: str, params: RobotParams = PAPER_PARAMS) -> float:
         """Largest distance (m) between the tip and the reference tip at the operating point."""
@@ -687,29 +708,34 @@ class FairComparison:
 
 @cached
 def fair_comparison(setup: Setup | None = None, **options) -> FairComparison:
-    """Frontiers of every family, and their operating points within the T-S design's effort.
+    """Frontiers of every family, and their operating points within one effort budget.
 
-    A family whose every swept point costs more than the budget operates at
-    its cheapest point (and is marked so by ``cost > level``). Computed once
-    per source version and setup (:func:`tspaper.cache.cached`).
+    The budget is the corrective effort of the reference family
+    (:data:`REFERENCE_FAMILY`) at its given decay rate. Every family
+    operates at its best Pareto point within it (:meth:`Frontier.best_within`),
+    never at a point its own family dominates; the given points (printed
+    gains, the designed rate) stay in :attr:`FairComparison.given`. A family
+    whose every swept point costs more than the budget operates at its
+    cheapest point (marked by ``cost > level``). Computed once per source
+    version and setup (:func:`tspaper.cache.cached`).
     """
     setup = Setup() if setup is None else setup
     fronts = frontiers(setup, keep=True, **options)
     ref = fronts[REFERENCE_FAMILY]
     i = int(np.argmin(np.abs(ref.knob - FAMILIES[REFERENCE_FAMILY].fixed)))
     level = float(ref.cost()[i])
-    knob, runs = {}, {}
+    knob, runs, given = {}, {}, {}
     for n, fr in fronts.items():
         fixed = FAMILIES[n].fixed
         if fixed is not None:
-            j = int(np.argmin(np.abs(fr.knob - fixed)))
-        else:
-            j = fr.best_within(level)
-            j = int(np.nanargmin(fr.cost())) if j is None else j
+            g = int(np.argmin(np.abs(fr.knob - fixed)))
+            given[n] = (float(fr.knob[g]), fr.point(g))
+        j = fr.best_within(level)
+        j = int(np.nanargmin(fr.cost())) if j is None else j
         knob[n] = float(fr.knob[j])
         runs[n] = fr.point(j)
     ref = setup.path.reference(ref_times(setup), setup.params)
-    return FairComparison(level, fronts, knob, runs, ref)
+    return FairComparison(level, fronts, knob, runs, ref, given)
 
 
 def ref_times(setup: Setup, rate: float = 1000.0) -> NDArray:
@@ -1065,3 +1091,269 @@ def frontier_ratio(
     rb = frontier_error(cb, eb, grid)
     ok = np.isfinite(ra) & np.isfinite(rb)
     return FrontierRatio(front.family, baseline.family, kind, grid[ok], ra[ok] / rb[ok])
+
+
+#: The baseline of the verdicts: the PID with the T-S law's own feedforward.
+BASELINE_FAMILY = "pid+FF"
+#: The costs against which frontiers are compared.
+COSTS = ("corrective_effort", "peak_torque")
+#: The certified T-S families on the tracking error, from which the best is judged.
+TS_TRACKING_FAMILIES = ("ts+I", "ts+I LQ", "ts-err")
+
+
+def frontier_ratios(
+    fair: FairComparison, baseline: str = BASELINE_FAMILY, costs=COSTS
+) -> dict[str, dict[str, FrontierRatio]]:
+    """Every family's frontier over the baseline's, against each cost.
+
+    Returns ``{family: {cost: FrontierRatio}}`` for every family but the
+    baseline (:func:`frontier_ratio`, default ranges).
+    """
+    base = fair.frontiers[baseline]
+    return {
+        n: {k: frontier_ratio(fr, base, k) for k in costs}
+        for n, fr in fair.frontiers.items()
+        if n != baseline
+    }
+
+
+def best_ts_family(
+    ratios: Mapping[str, Mapping[str, FrontierRatio]],
+    candidates=TS_TRACKING_FAMILIES,
+    cost: str = "corrective_effort",
+) -> str:
+    """Return the T-S family whose frontier is closest to the baseline's (least median ratio)."""
+    found = [n for n in candidates if n in ratios and len(ratios[n][cost].ratio)]
+    if not found:
+        raise ValueError(f"no frontier ratio for any of {candidates}")
+    return min(found, key=lambda n: ratios[n][cost].median)
+
+
+def refined_grid(grid) -> tuple:
+    """Return the grid with the geometric midpoint of each pair of neighbours added."""
+    g = np.sort(np.asarray(grid, float))
+    mid = np.sqrt(g[:-1] * g[1:])
+    return tuple(np.round(np.sort(np.r_[g, mid]), 6))
+
+
+@dataclass(frozen=True)
+class GridCheck:
+    """How much the frontier ratios move when every knob grid is refined.
+
+    Attributes
+    ----------
+    change : dict
+        family -> cost -> largest relative change of the min, median and
+        max ratio between the grid and the refined grid.
+    refined : dict
+        family -> cost -> :class:`FrontierRatio` on the refined grids.
+    """
+
+    change: dict
+    refined: dict
+
+    @property
+    def largest(self) -> float:
+        """The largest change over every family and cost."""
+        return max(v for per in self.change.values() for v in per.values())
+
+
+@cached
+def grid_check(setup: Setup, fair: FairComparison, families=None) -> GridCheck:
+    """Refine every family's grid (:func:`refined_grid`) and compare the ratios.
+
+    The baseline is refined too; each family's ratio range is recomputed on
+    the refined frontiers and compared with ``fair``'s
+    (:func:`frontier_ratios`).
+    """
+    names = list(fair.frontiers) if families is None else list(families)
+    if BASELINE_FAMILY not in names:
+        names.append(BASELINE_FAMILY)
+    picks = {n: refined_grid(FAMILIES[n].grid) for n in names}
+    runs = run_families(setup, picks)
+    fronts = {n: Frontier(n, np.asarray(picks[n], float), runs[n]) for n in names}
+    before = frontier_ratios(fair)
+    refined, change = {}, {}
+    for n in names:
+        if n == BASELINE_FAMILY:
+            continue
+        refined[n] = {
+            k: frontier_ratio(fronts[n], fronts[BASELINE_FAMILY], k) for k in COSTS
+        }
+        change[n] = {}
+        for k in COSTS:
+            a, b = before[n][k], refined[n][k]
+            pairs = [
+                (a.minimum, b.minimum),
+                (a.median, b.median),
+                (a.maximum, b.maximum),
+            ]
+            change[n][k] = float(
+                max(abs(y - x) / abs(x) for x, y in pairs if np.isfinite(x) and x != 0)
+                if any(np.isfinite(x) and x != 0 for x, _ in pairs)
+                else np.nan
+            )
+    return GridCheck(change, refined)
+
+
+def gap_decomposition(fair: FairComparison, integral: str = "ts+I") -> list[dict]:
+    """Decompose the old gap between the certified T-S law and PID + feedforward.
+
+    From the first answer (the regulator's gains at their designed decay
+    rate) to T-S + integral: each step changes one thing and its factor is
+    the ratio of the tracking errors before and after it, all at the budget.
+
+    1. operating point: the same family at its best Pareto point within the budget;
+    2. design model: gains designed on the tracking error ("ts-err");
+    3. integral action: the same with ∫e (``integral``).
+
+    Returns one dict per row: ``step``, ``family``, ``knob``, ``error`` (rad)
+    and ``factor`` (error before / error after; the first row's is None), then
+    the baseline's row, whose factor is the remaining ratio.
+    """
+    old_knob, old_run = fair.given[REFERENCE_FAMILY]
+    rows = [
+        {
+            "step": "first answer: the regulator's gains at the designed rate",
+            "family": REFERENCE_FAMILY,
+            "knob": old_knob,
+            "error": float(tracking_error(old_run.rmse[0])),
+            "factor": None,
+        }
+    ]
+    for step, family in (
+        ("operating point: best Pareto point within the budget", REFERENCE_FAMILY),
+        ("design model: the tracking-error model", "ts-err"),
+        ("integral action", integral),
+    ):
+        err = fair.error(family)
+        rows.append(
+            {
+                "step": step,
+                "family": family,
+                "knob": fair.knob[family],
+                "error": err,
+                "factor": rows[-1]["error"] / err,
+            }
+        )
+    base = fair.error(BASELINE_FAMILY)
+    rows.append(
+        {
+            "step": "remaining: T-S + integral over PID + feedforward",
+            "family": BASELINE_FAMILY,
+            "knob": fair.knob[BASELINE_FAMILY],
+            "error": base,
+            "factor": rows[-1]["error"] / base,
+        }
+    )
+    return rows
+
+
+def tracking_design_of(setup: Setup, family: str, knob: float):
+    """Return the certified design behind one point of a T-S tracking family."""
+    if family == "ts+I LQ":
+        return designs.tracking_cost_design(setup.params, setup.path, knob)
+    if family in ("ts+I", "ts-err"):
+        return designs.tracking_error_design(
+            setup.params, setup.path, knob, integral=family == "ts+I"
+        )
+    raise ValueError(f"{family!r} is not a T-S tracking family")
+
+
+@dataclass(frozen=True)
+class SchedulingCheck:
+    """One T-S design run three ways: scheduled, frozen, and as a decoupled PID.
+
+    Attributes
+    ----------
+    family : str
+    knob : float
+    frozen_gain : ndarray (2, n)
+        Σ h_i(x_start) F_i, the blended gain at the path start.
+    runs : dict
+        ``"scheduled"``, ``"frozen"``, ``"decoupled PID+FF"`` ->
+        :class:`~tspaper.arm.batch.BatchResult` on the nominal arm.
+    certified : dict
+        The same keys -> True if the law has a quadratic Lyapunov function
+        on the design's T-S model with its mismatch at the design's decay
+        rate, False if the LMIs are infeasible, None if the solver could
+        not tell.
+    """
+
+    family: str
+    knob: float
+    frozen_gain: NDArray
+    runs: dict
+    certified: dict
+
+    def error(self, law: str) -> float:
+        """Tracking error (rad) of one of the three laws."""
+        return float(tracking_error(self.runs[law].rmse[0]))
+
+
+@cached
+def scheduling_check(setup: Setup, family: str, knob: float) -> SchedulingCheck:
+    """Compare a T-S design's scheduled gains with the same gains frozen, and a PID.
+
+    The frozen law is u = τ_d + G(q) − G(q_d) − K₀ ξ with K₀ the blend at
+    the path start; the decoupled PID + feedforward takes the diagonal of
+    K₀ (k_I, k_P, k_D of each joint on its own error). Each law runs on the
+    nominal arm with the comparison's noise, and each is checked for a
+    decay-rate certificate on the design's model
+    (:func:`tspaper.ts.lmi.common_lyapunov`).
+    """
+    from ..ts.lmi import InfeasibleLMI, LMINumericalError, common_lyapunov
+
+    design = tracking_design_of(setup, family, knob)
+    model = design.model
+    x0 = setup.path.reference(np.array([0.0]), setup.params).x[0]
+    h0 = model.memberships(x0)
+    K0 = np.einsum("r,rij->ij", h0, design.F)
+    if K0.shape[1] != 6:
+        raise ValueError("the scheduling check needs a design with integral action")
+    diag = np.zeros_like(K0)
+    for j in range(2):
+        for block in range(3):
+            diag[j, 2 * block + j] = K0[j, 2 * block + j]
+    t_end = setup.path.duration
+    laws = {
+        "scheduled": FAMILIES[family].build(setup, np.array([knob])),
+        "frozen": LQRTracking(
+            setup.params, np.array([0.0, t_end]), np.stack([K0, K0]), name="frozen"
+        ),
+        "decoupled PID+FF": PID(
+            np.diagonal(diag[:, 2:4]),
+            np.diagonal(diag[:, 0:2]),
+            np.diagonal(diag[:, 4:6]),
+            params=setup.params,
+            compensation="feedforward",
+            name="decoupled",
+        ),
+    }
+    stack = Stack([(c, 1) for c in laws.values()])
+    res = simulate_batch(
+        stack,
+        ArmBatch.of(setup.params, setup.friction, size=stack.size),
+        model=setup.params,
+        path=setup.path,
+        substeps=setup.substeps(1000.0),
+        noise=setup.noise,
+        noise_period=1,
+    )
+    runs = dict(zip(laws, stack.split(res)))
+    certified = {"scheduled": True}
+    r = len(design.F)
+    for name, K in (("frozen", K0), ("decoupled PID+FF", diag)):
+        try:
+            common_lyapunov(
+                model,
+                np.repeat(K[None], r, 0),
+                alpha=design.alpha,
+                uncertainty=model.uncertainty,
+            )
+            certified[name] = True
+        except InfeasibleLMI:
+            certified[name] = False
+        except LMINumericalError:
+            certified[name] = None
+    return SchedulingCheck(family, float(knob), K0, runs, certified)
