@@ -203,3 +203,27 @@ def test_lqi_schedule_stabilises_the_linearisation_along_the_reference():
     idx = np.searchsorted(ref.t, times)
     Aa, Ba = augment_matrices(A[idx], B[idx], np.eye(4)[:2])
     assert np.linalg.eigvals(Aa - Ba @ gains).real.max() < 0
+
+
+def test_friction_level_bounds_the_lyapunov_derivative_at_sampled_states(design):
+    # The S-procedure claims V̇ <= −λV + μ‖w‖² for the true error dynamics and
+    # every friction ‖w‖ <= √2 τs: check it at random states, instants and
+    # frictions (rounding: 1e-9 relative to the terms).
+    from tspaper.arm.friction import DEFAULT_FRICTION
+
+    out = designs.tracking_friction_bound(design, DEFAULT_FRICTION)
+    assert np.isfinite(out.level)
+    s = designs.tracking_states(design, n=4000, seed=3)
+    A, B = design.model.exact_matrices(s)
+    h = design.model.extended_memberships(s)
+    K = np.tensordot(h, design.F, axes=(1, 0))
+    n = design.model.states
+    xi = s[:, :n]
+    rng = np.random.default_rng(4)
+    w = rng.uniform(-1, 1, (len(s), 2)) * DEFAULT_FRICTION.tau_s
+    P = design.pdc.lyapunov
+    dxi = np.einsum("nij,nj->ni", A - B @ K, xi) + np.einsum("nij,nj->ni", B, w)
+    vdot = 2 * np.einsum("ni,ij,nj->n", xi, P, dxi)
+    V = np.einsum("ni,ij,nj->n", xi, P, xi)
+    rhs = -out.lam * V + out.mu * (w**2).sum(-1)
+    assert np.all(vdot <= rhs + 1e-9 * (np.abs(vdot) + np.abs(rhs)))

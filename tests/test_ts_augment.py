@@ -140,3 +140,24 @@ def test_pdc_with_integral_rejects_a_constant_disturbance_on_the_cart_pendulum()
     # the test can fail).
     assert abs(_cart_pendulum_run(integral=True)) < 1e-6
     assert abs(_cart_pendulum_run(integral=False)) > 1e-3
+
+
+def test_disturbance_level_matches_the_scalar_closed_form():
+    # x' = −a x + w, |w| <= w̄, V = p x²: the least invariant level is
+    # p w̄²/a² (|x| <= w̄/a), reached by the S-procedure at λ = a. Solver
+    # tolerance: 1e-5 relative.
+    from tspaper.ts.lmi.disturbance import disturbance_level
+
+    design = design_pdc([(np.array([[0.0]]), np.array([[1.0]]))], alpha=1.0)
+    a = float(design.F[0, 0, 0])
+    p = float(design.lyapunov[0, 0])
+    out = disturbance_level(design, 0.3, lambdas=[a])
+    np.testing.assert_allclose(out.level, p * 0.3**2 / a**2, rtol=1e-5)
+
+
+def test_disturbance_level_refuses_a_non_positive_bound():
+    from tspaper.ts.lmi.disturbance import disturbance_level
+
+    design = design_pdc([(np.array([[0.0]]), np.array([[1.0]]))], alpha=1.0)
+    with pytest.raises(ValueError):
+        disturbance_level(design, 0.0)

@@ -77,6 +77,7 @@ __all__ = [
     "tracking_sampled_rate",
     "feedforward_bound",
     "lqi_schedule",
+    "tracking_friction_bound",
     "TRACKING_SHAPE",
     "TRACKING_ALPHA_GRID",
     "TRACKING_SAMPLED_FRACTIONS",
@@ -1093,3 +1094,26 @@ def lqi_schedule(params, ref, omega: float, every: int = 50) -> tuple[NDArray, N
     index = np.unique(np.r_[np.arange(0, len(A), every), len(A) - 1])
     gains = np.array([control.lqr(Aa[i], Ba[i], Q, R)[0] for i in index])
     return ref.t[index], gains
+
+
+def tracking_friction_bound(design: TrackingDesign, friction):
+    """Invariant level of the tracking design under dry friction (S-procedure).
+
+    Dry friction of static level τs enters the error dynamics as
+    −M(q)⁻¹ τ_f = B(q) (−τ_f), a matched disturbance with ‖τ_f‖ <= √2 τs
+    (Karnopp: |τ_f,k| <= τs on each joint, stuck or sliding).
+    :func:`tspaper.ts.lmi.disturbance.disturbance_level` finds the least c
+    with V̇ < 0 wherever V > c for every such τ_f, at the design's P and
+    gains. If c <= the ellipsoid level (``.fits()``), the guaranteed
+    ellipsoid stays invariant with friction, and every trajectory in it
+    ends in {ξᵀ X⁻¹ ξ <= c}: a proven ultimate bound. Sharper than
+    :func:`friction_ultimate_bound`, which bounds V̇ with the certified
+    decay rate alone.
+
+    Returns
+    -------
+    tspaper.ts.lmi.disturbance.DisturbanceLevel
+    """
+    from ..ts.lmi.disturbance import disturbance_level
+
+    return disturbance_level(design.pdc, float(np.sqrt(2.0) * friction.tau_s))
