@@ -227,3 +227,11 @@ def test_friction_level_bounds_the_lyapunov_derivative_at_sampled_states(design)
     V = np.einsum("ni,ij,nj->n", xi, P, xi)
     rhs = -out.lam * V + out.mu * (w**2).sum(-1)
     assert np.all(vdot <= rhs + 1e-9 * (np.abs(vdot) + np.abs(rhs)))
+
+
+@pytest.mark.parametrize("integral", [True, False], ids=["integral", "no integral"])
+def test_every_rate_of_the_knob_grid_is_certified(integral):
+    out = designs.tracking_error_designs(P, DEFAULT_PATH, integral=integral)
+    assert set(out) == set(designs.TRACKING_ALPHA_GRID)
+    assert all(isinstance(d, designs.TrackingDesign) for d in out.values())
+    assert all(d.in_region() for d in out.values())

@@ -793,8 +793,10 @@ def friction_ultimate_bound(design: RegulatorDesign, friction) -> UltimateBound:
 #: ξ = (∫e1, ∫e2, e1, e2, ė1, ė2) (rad s, rad, rad/s): the error region's
 #: half-widths, and 0.1 rad s for the integrals.
 TRACKING_SHAPE = (0.1, 0.1, 0.1, 0.1, 0.5, 0.5)
-#: Decay rates (1/s) tried for the tracking designs' range (see the tests).
-TRACKING_ALPHA_GRID = (0.2, 0.5, 1.0, 2.0, 3.0, 5.0, 7.0, 10.0, 15.0, 20.0)
+#: Decay rates (1/s) inside the certified range of both tracking designs (with
+#: the integral, the solver fails from about 6.1 1/s; without, the LMIs are
+#: infeasible from about 36 1/s): a knob grid for the comparison (tested).
+TRACKING_ALPHA_GRID = (0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0)
 
 
 def feedforward_bound(params, model) -> NDArray:
