@@ -211,7 +211,9 @@ def test_friction_level_bounds_the_lyapunov_derivative_at_sampled_states(design)
     # frictions (rounding: 1e-9 relative to the terms).
     from tspaper.arm.friction import DEFAULT_FRICTION
 
-    out = designs.tracking_friction_bound(design, DEFAULT_FRICTION)
+    # Two values of λ near 2α, where the level is smallest (keeps the test short).
+    lams = 2 * design.pdc.alpha * np.array([0.85, 1.0])
+    out = designs.tracking_friction_bound(design, DEFAULT_FRICTION, lambdas=lams)
     assert np.isfinite(out.level)
     s = designs.tracking_states(design, n=4000, seed=3)
     A, B = design.model.exact_matrices(s)

@@ -1098,7 +1098,7 @@ def lqi_schedule(params, ref, omega: float, every: int = 50) -> tuple[NDArray, N
     return ref.t[index], gains
 
 
-def tracking_friction_bound(design: TrackingDesign, friction):
+def tracking_friction_bound(design: TrackingDesign, friction, lambdas=None):
     """Invariant level of the tracking design under dry friction (S-procedure).
 
     Dry friction of static level τs enters the error dynamics as
@@ -1112,10 +1112,15 @@ def tracking_friction_bound(design: TrackingDesign, friction):
     :func:`friction_ultimate_bound`, which bounds V̇ with the certified
     decay rate alone.
 
+    ``lambdas`` are the S-procedure's λ tried (by default those of
+    :func:`~tspaper.ts.lmi.disturbance.disturbance_level`).
+
     Returns
     -------
     tspaper.ts.lmi.disturbance.DisturbanceLevel
     """
     from ..ts.lmi.disturbance import disturbance_level
 
-    return disturbance_level(design.pdc, float(np.sqrt(2.0) * friction.tau_s))
+    return disturbance_level(
+        design.pdc, float(np.sqrt(2.0) * friction.tau_s), lambdas=lambdas
+    )
