@@ -56,8 +56,10 @@ def test_nominal_part_is_reproduced_exactly_by_the_four_rules(model, samples):
     nominal = np.einsum("nij,nj->ni", minv, v - de * [P.k1, P.k2])
     # Rounding only: the blend is exact (multi-affine in cos q2 and z11).
     np.testing.assert_allclose(rhs[:, 4:], nominal, rtol=0, atol=1e-11)
-    # The integrator rows are 1 · e blended with Σ h_i = 1: rounding only.
-    np.testing.assert_allclose(rhs[:, :2], xi[:, 2:4], rtol=1e-14, atol=0)
+    # The integrator rows are κ e blended with Σ h_i = 1: rounding only.
+    np.testing.assert_allclose(
+        rhs[:, :2], model.integral_scale * xi[:, 2:4], rtol=1e-14, atol=0
+    )
     np.testing.assert_allclose(rhs[:, 2:4], xi[:, 4:], rtol=1e-14, atol=0)
 
 
@@ -112,8 +114,9 @@ def test_feedforward_bound_covers_the_feedforward_at_sampled_states(model, sampl
 def test_integral_model_is_the_error_model_augmented_with_the_integral_of_e(model):
     plain = tracking_error_model(P, DEFAULT_PATH, integral=False)
     assert model.states == 6 and plain.states == 4 and model.rules == plain.rules == 4
+    kappa = model.integral_scale
     np.testing.assert_array_equal(
-        model.A[:, :2, 2:4], np.broadcast_to(np.eye(2), (4, 2, 2))
+        model.A[:, :2, 2:4], np.broadcast_to(kappa * np.eye(2), (4, 2, 2))
     )
     np.testing.assert_array_equal(model.A[:, :, :2], 0.0)
     np.testing.assert_array_equal(model.A[:, 2:, 2:], plain.A)
@@ -218,7 +221,7 @@ def test_friction_level_bounds_the_lyapunov_derivative_at_sampled_states(design)
     s = designs.tracking_states(design, n=4000, seed=3)
     A, B = design.model.exact_matrices(s)
     h = design.model.extended_memberships(s)
-    K = np.tensordot(h, design.F, axes=(1, 0))
+    K = np.tensordot(h, design.pdc.F, axes=(1, 0))  # model coordinates, as s
     n = design.model.states
     xi = s[:, :n]
     rng = np.random.default_rng(4)

@@ -794,9 +794,9 @@ def friction_ultimate_bound(design: RegulatorDesign, friction) -> UltimateBound:
 #: half-widths, and 0.1 rad s for the integrals.
 TRACKING_SHAPE = (0.1, 0.1, 0.1, 0.1, 0.5, 0.5)
 #: Decay rates (1/s) inside the certified range of both tracking designs (with
-#: the integral, the solver fails from about 6.1 1/s; without, the LMIs are
+#: the integral the solver fails from about 16 1/s; without it the LMIs are
 #: infeasible from about 36 1/s): a knob grid for the comparison (tested).
-TRACKING_ALPHA_GRID = (0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0)
+TRACKING_ALPHA_GRID = (0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0, 10.0, 12.0)
 
 
 def feedforward_bound(params, model) -> NDArray:
@@ -842,12 +842,15 @@ class TrackingDesign:
 
     ξ = (∫e, e, ė) (or (e, ė) without the integral), e = q − q_d; the
     memberships are those of the measured q2
-    (:class:`tspaper.arm.models.TrackingErrorModel`).
+    (:class:`tspaper.arm.models.TrackingErrorModel`). :attr:`F`, :attr:`X`,
+    :meth:`gain` and :meth:`extents` are on this physical ξ; :attr:`pdc` is
+    on the model's state (κ∫e, e, ė), κ = ``model.integral_scale``, and so
+    are the checks run on it (they do not depend on the coordinates).
 
     Attributes
     ----------
     pdc : PDCDesign
-        The LMI certificate on ξ.
+        The LMI certificate on the model's state.
     torque_limit : ndarray (2,)
         |u_k| <= torque_limit[k] while ξ stays in the guaranteed ellipsoid.
     feedforward : ndarray (2,)
@@ -871,15 +874,30 @@ class TrackingDesign:
     sampled_alpha: float | None = None
     sampled_trials: tuple = ()
 
-    F = property(lambda self: self.pdc.F, doc="Gains F_i, shape (r, 2, n).")
-    X = property(lambda self: self.pdc.X, doc="LMI variable; V = ξᵀ X⁻¹ ξ.")
     model = property(lambda self: self.pdc.model, doc="The tracking-error model.")
     alpha = RegulatorDesign.alpha
     integral = property(lambda self: self.pdc.model.integral, doc="With ∫e.")
 
+    @property
+    def scaling(self) -> NDArray:
+        """S (n,): the model's state is S ξ, ξ the physical (∫e, e, ė)."""
+        m = self.model
+        return np.r_[np.full(m.offset, m.integral_scale), np.ones(4)]
+
+    @property
+    def F(self) -> NDArray:
+        """Gains F_i on the physical ξ, shape (r, 2, n): v = −Σ h_i F_i ξ."""
+        return self.pdc.F * self.scaling
+
+    @property
+    def X(self) -> NDArray:
+        """The LMI variable on the physical ξ: V = ξᵀ X⁻¹ ξ."""
+        s = self.scaling
+        return self.pdc.X / np.outer(s, s)
+
     def gain(self, x: ArrayLike) -> NDArray:
         """Blended gain Σ h_i F_i at the MEASURED arm state x (..., 4), shape (..., 2, n)."""
-        return self.pdc.gain(x)
+        return np.tensordot(self.model.memberships(x), self.F, axes=(-1, 0))
 
     def extents(self) -> NDArray:
         """Half-widths of the guaranteed ellipsoid along each component of ξ."""
@@ -902,7 +920,8 @@ def _tracking_lmis(model, budget) -> PDCProblem:
             InsideBox(model.limits),
         ],
         objective="ellipsoid",
-        shape=TRACKING_SHAPE[6 - n :],
+        shape=np.r_[np.full(n - 4, model.integral_scale), np.ones(4)]
+        * TRACKING_SHAPE[6 - n :],
         solver_options=REGULATOR_SOLVER_OPTIONS,
     )
 
@@ -1000,8 +1019,8 @@ def tracking_error_designs(
 def tracking_states(design: TrackingDesign, n: int = 4000, seed: int = 0) -> NDArray:
     """Random s = (ξ, q_d, q̇_d, q̈_d) for :func:`frozen_check`: (e, ė) in the region, t on the path.
 
-    The integral states (which the model does not depend on) are normal with
-    the ellipsoid's extents.
+    s is in the model's coordinates (κ∫e, e, ė). The integral states (which
+    the model does not depend on) are normal with the ellipsoid's extents.
     """
     model = design.model
     rng = np.random.default_rng(seed)
@@ -1009,7 +1028,7 @@ def tracking_states(design: TrackingDesign, n: int = 4000, seed: int = 0) -> NDA
     e = rng.uniform(-lim, lim, (n, 4))
     parts = [e]
     if model.integral:
-        parts.insert(0, rng.normal(size=(n, 2)) * design.extents()[:2])
+        parts.insert(0, rng.normal(size=(n, 2)) * np.sqrt(np.diag(design.pdc.X))[:2])
     t = rng.uniform(0.0, model.path.duration, n)
     ref = model.path.reference(t, model.params)
     return np.concatenate(parts + [ref.q, ref.dq, ref.ddq], -1)

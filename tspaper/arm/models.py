@@ -47,6 +47,7 @@ __all__ = [
     "tracking_error_model",
     "TRACKING_ERROR_REGION",
     "TRACKING_PREMISES",
+    "TRACKING_INTEGRAL_SCALE",
 ]
 
 #: The premises the paper keeps (section 4); the other eight are frozen.
@@ -406,6 +407,10 @@ def descriptor_model(params, region: Region, set_point: ArrayLike | None = None)
 # --------------------------------------------------------------------------
 #: The error region of the tracking model: |e_i| <= 0.1 rad, |ė_i| <= 0.5 rad/s.
 TRACKING_ERROR_REGION = Region.symmetric([0.1, 0.1, 0.5, 0.5], name="tracking error")
+#: Scale κ (1/s) of the tracking model's integral states κ ∫e: it keeps the
+#: LMI variable's integral block away from the solver's floor (with κ = 1 the
+#: solver fails from α ≈ 6.1 1/s, with κ = 10 from about 16 1/s).
+TRACKING_INTEGRAL_SCALE = 10.0
 #: The premises the tracking model's memberships read, for a simulation kernel:
 #: (cos q2, z11 = 1/det M(q2)) at the measured q2, with product memberships.
 TRACKING_PREMISES = ("cos q2", "z11")
@@ -415,8 +420,8 @@ TRACKING_PREMISES = ("cos q2", "z11")
 class TrackingErrorModel(SectorModel):
     """A T-S model of the arm's tracking-error dynamics (:func:`tracking_error_model`).
 
-    The state is ξ = (∫e1, ∫e2, e1, e2, ė1, ė2) (``integral=True``) or
-    ξ = (e1, e2, ė1, ė2), with e = q − q_d; the input is the feedback v of
+    The state is ξ = (κ∫e1, κ∫e2, e1, e2, ė1, ė2) (``integral=True``, κ =
+    :attr:`integral_scale`) or ξ = (e1, e2, ė1, ė2), with e = q − q_d; the input is the feedback v of
     u = τ_d + G(q) − G(q_d) + v. Unlike other models, :meth:`memberships`
     and :attr:`premises` take the MEASURED arm state x = (q1, q2, q̇1, q̇2)
     (..., 4), not ξ: the premises (cos q2, z11) are those of the measured
@@ -428,6 +433,9 @@ class TrackingErrorModel(SectorModel):
     params : RobotParams
     path : LPath
     integral : bool
+    integral_scale : float
+        κ (1/s): the model's integral states are κ ∫e, for the conditioning
+        of the LMIs (:data:`TRACKING_INTEGRAL_SCALE`).
     error_region : Region
         The box of (e, ė) where the model and its uncertainty hold.
     limits : ndarray (n,)
@@ -451,6 +459,7 @@ class TrackingErrorModel(SectorModel):
     params: object
     path: object
     integral: bool
+    integral_scale: float
     error_region: Region
     limits: NDArray
     reference: object
@@ -547,7 +556,7 @@ class TrackingErrorModel(SectorModel):
 
     def nominal_matrices(self, z: ArrayLike) -> tuple[NDArray, NDArray]:
         """(A(z), B(z)) of the nominal part at premises z = (cos q2, z11), batched."""
-        return _tracking_matrices(self.params, self.integral)(z)
+        return _tracking_matrices(self.params, self.integral, self.integral_scale)(z)
 
     def in_region(self, xi: ArrayLike) -> NDArray:
         """Boolean mask: (e, ė) of ξ inside :attr:`error_region`."""
@@ -555,7 +564,7 @@ class TrackingErrorModel(SectorModel):
         return self.error_region.contains(xi[..., self.offset :])
 
 
-def _tracking_matrices(params, integral: bool):
+def _tracking_matrices(params, integral: bool, scale: float = 1.0):
     """Return the map z = (cos q2, z11) -> (A, B) of the nominal part."""
     a1, a2, a3, _, _ = lumped_coefficients(params)
     K = np.diag([params.k1, params.k2])
@@ -577,7 +586,7 @@ def _tracking_matrices(params, integral: bool):
         B = np.zeros(z.shape[:-1] + (4, 2))
         B[..., 2:, :] = minv
         if integral:
-            return augment_matrices(A, B, np.eye(4)[:2])
+            return augment_matrices(A, B, scale * np.eye(4)[:2])
         return A, B
 
     return matrices
@@ -588,6 +597,7 @@ def tracking_error_model(
     path=None,
     region: Region = TRACKING_ERROR_REGION,
     integral: bool = True,
+    integral_scale: float = TRACKING_INTEGRAL_SCALE,
 ) -> TrackingErrorModel:
     r"""Return a 4-rule T-S model of the tracking error along ``path``, with proven mismatch.
 
@@ -603,8 +613,9 @@ def tracking_error_model(
     **Nominal part.** ë = M(q)⁻¹ (v − K ė), with M(q)⁻¹ = z11 adj M(cos q2)
     affine in z11 and z10 = z11 cos q2; A and B are therefore multi-affine in
     the premises (cos q2, z11) of the measured q2, and the 4 rules represent
-    this part exactly. With ``integral`` the state is augmented by ∫e
-    (:func:`tspaper.ts.augment_integral`), ξ = (∫e, e, ė).
+    this part exactly. With ``integral`` the state is augmented by the
+    integrals of y = κ e (:func:`tspaper.ts.augment_integral`),
+    ξ = (κ∫e, e, ė); κ = ``integral_scale`` only rescales the LMI variable.
 
     **Mismatch.** The bracketed terms vanish at e = 0. With
     cos q2 − cos q_d2 = σ_c e2, sin q2 − sin q_d2 = σ_s e2 (mean value
@@ -644,6 +655,8 @@ def tracking_error_model(
         are not bounded by the model (limit inf).
     integral : bool
         With the integral states (6 states) or without (4 states).
+    integral_scale : float
+        κ > 0 (1/s), the scale of the integral states.
 
     Returns
     -------
@@ -652,7 +665,7 @@ def tracking_error_model(
     Raises
     ------
     ValueError
-        If the region is not a centred box of 4 states.
+        If the region is not a centred box of 4 states, or κ <= 0.
     """
     from ..ts.uncertainty import NormBounded
     from .trajectory import (
@@ -664,6 +677,8 @@ def tracking_error_model(
     )
 
     path = DEFAULT_PATH if path is None else path
+    if not integral_scale > 0:
+        raise ValueError("integral_scale must be positive")
     if region.dim != 4 or not region.is_centred:
         raise ValueError("the error region must be a centred box of (e1, e2, ė1, ė2)")
     a1, a2, a3, _, _ = lumped_coefficients(params)
@@ -709,7 +724,7 @@ def tracking_error_model(
                 rows.append(np.eye(n)[o + 1 + j])
                 labels.append(f"D{i + 1},{name}")
     unc = NormBounded(np.array(cols).T, np.array(rows), tuple(labels))
-    matrices = _tracking_matrices(params, integral)
+    matrices = _tracking_matrices(params, integral, integral_scale)
 
     def premises(x):
         c = np.cos(np.asarray(x, float)[..., 1])
@@ -730,6 +745,7 @@ def tracking_error_model(
         params=params,
         path=path,
         integral=integral,
+        integral_scale=float(integral_scale),
         error_region=region,
         limits=limits,
         reference=ref,
