@@ -796,7 +796,21 @@ TRACKING_SHAPE = (0.1, 0.1, 0.1, 0.1, 0.5, 0.5)
 #: Decay rates (1/s) inside the certified range of both tracking designs (with
 #: the integral the solver fails from about 16 1/s; without it the LMIs are
 #: infeasible from about 36 1/s): a knob grid for the comparison (tested).
-TRACKING_ALPHA_GRID = (0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0, 10.0, 12.0)
+TRACKING_ALPHA_GRID = (
+    0.2,
+    0.3,
+    0.5,
+    0.7,
+    1.0,
+    1.5,
+    2.0,
+    3.0,
+    4.0,
+    6.0,
+    8.0,
+    10.0,
+    12.0,
+)
 
 
 def feedforward_bound(params, model) -> NDArray:
