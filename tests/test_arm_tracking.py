@@ -240,3 +240,14 @@ def test_every_rate_of_the_knob_grid_is_certified(integral):
     assert set(out) == set(designs.TRACKING_ALPHA_GRID)
     assert all(isinstance(d, designs.TrackingDesign) for d in out.values())
     assert all(d.in_region() for d in out.values())
+
+
+def test_certificate_table_reports_the_design_it_checks():
+    table = designs.tracking_certificates(P, DEFAULT_PATH, (1.0, 40.0), integral=False)
+    d = designs.tracking_error_design(P, DEFAULT_PATH, 1.0, integral=False)
+    assert table.loc[1.0, "outcome"] == "certified"
+    assert table.loc[1.0, "gain"] == max(np.linalg.norm(f, 2) for f in d.F)
+    assert table.loc[1.0, "simplex worst"] < 0 and table.loc[1.0, "frozen worst"] < 0
+    far = designs.tracking_error_designs(P, DEFAULT_PATH, (40.0,), integral=False)
+    certified = isinstance(far[40.0], designs.TrackingDesign)
+    assert (table.loc[40.0, "outcome"] == "certified") == certified

@@ -78,6 +78,7 @@ __all__ = [
     "feedforward_bound",
     "lqi_schedule",
     "tracking_friction_bound",
+    "tracking_certificates",
     "TRACKING_SHAPE",
     "TRACKING_ALPHA_GRID",
     "TRACKING_SAMPLED_FRACTIONS",
@@ -1157,3 +1158,64 @@ def tracking_friction_bound(design: TrackingDesign, friction, lambdas=None):
     return disturbance_level(
         design.pdc, float(np.sqrt(2.0) * friction.tau_s), lambdas=lambdas
     )
+
+
+def tracking_certificates(
+    params=PAPER_PARAMS,
+    path: LPath = DEFAULT_PATH,
+    alphas: tuple = TRACKING_ALPHA_GRID,
+    integral: bool = True,
+    friction=None,
+    states: int = 4000,
+):
+    """Tabulate every check of the tracking designs over decay rates.
+
+    One row per α: the LMI outcome; for a certified design the largest gain
+    ‖F_i‖ (physical ξ), the ellipsoid's extents along e1, e2 (and ∫e1), the
+    worst values of :func:`tspaper.ts.lmi.simplex_check` and of
+    :func:`tracking_frozen_check` at ``states`` states (negative: passed),
+    the 1 kHz rate of :func:`tracking_sampled_rate` (nan if none of its grid
+    holds), and the dry-friction level of :func:`tracking_friction_bound`
+    with whether it fits in the guaranteed set.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by α.
+    """
+    import pandas as pd
+
+    from ..ts.lmi import simplex_check
+    from .friction import DEFAULT_FRICTION
+
+    friction = DEFAULT_FRICTION if friction is None else friction
+    rows = {}
+    for a, d in tracking_error_designs(params, path, alphas, integral).items():
+        if isinstance(d, Exception):
+            status = (
+                "infeasible"
+                if type(d).__name__ == "InfeasibleLMI"
+                else ("numerical failure")
+            )
+            rows[a] = {"outcome": status}
+            continue
+        try:
+            sampled = tracking_sampled_rate(d).alpha
+        except ValueError:
+            sampled = float("nan")
+        level = tracking_friction_bound(d, friction)
+        ext = d.extents()
+        o = d.model.offset
+        rows[a] = {
+            "outcome": "certified",
+            "gain": float(max(np.linalg.norm(f, 2) for f in d.F)),
+            "extent e1 (rad)": float(ext[o]),
+            "extent e2 (rad)": float(ext[o + 1]),
+            "extent ∫e1 (rad s)": float(ext[0]) if o else float("nan"),
+            "simplex worst": simplex_check(d.pdc).worst,
+            "frozen worst": tracking_frozen_check(d, states).worst,
+            "sampled alpha (1 kHz)": float(sampled),
+            "friction level": level.level,
+            "friction fits": level.fits(d.ellipsoid_level),
+        }
+    return pd.DataFrame(rows).T.rename_axis("alpha")
