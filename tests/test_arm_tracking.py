@@ -56,8 +56,10 @@ def test_nominal_part_is_reproduced_exactly_by_the_four_rules(model, samples):
     nominal = np.einsum("nij,nj->ni", minv, v - de * [P.k1, P.k2])
     # Rounding only: the blend is exact (multi-affine in cos q2 and z11).
     np.testing.assert_allclose(rhs[:, 4:], nominal, rtol=0, atol=1e-11)
-    # The integrator rows are 1 · e blended with Σ h_i = 1: rounding only.
-    np.testing.assert_allclose(rhs[:, :2], xi[:, 2:4], rtol=1e-14, atol=0)
+    # The integrator rows are κ e blended with Σ h_i = 1: rounding only.
+    np.testing.assert_allclose(
+        rhs[:, :2], model.integral_scale * xi[:, 2:4], rtol=1e-14, atol=0
+    )
     np.testing.assert_allclose(rhs[:, 2:4], xi[:, 4:], rtol=1e-14, atol=0)
 
 
@@ -112,8 +114,9 @@ def test_feedforward_bound_covers_the_feedforward_at_sampled_states(model, sampl
 def test_integral_model_is_the_error_model_augmented_with_the_integral_of_e(model):
     plain = tracking_error_model(P, DEFAULT_PATH, integral=False)
     assert model.states == 6 and plain.states == 4 and model.rules == plain.rules == 4
+    kappa = model.integral_scale
     np.testing.assert_array_equal(
-        model.A[:, :2, 2:4], np.broadcast_to(np.eye(2), (4, 2, 2))
+        model.A[:, :2, 2:4], np.broadcast_to(kappa * np.eye(2), (4, 2, 2))
     )
     np.testing.assert_array_equal(model.A[:, :, :2], 0.0)
     np.testing.assert_array_equal(model.A[:, 2:, 2:], plain.A)
@@ -203,3 +206,48 @@ def test_lqi_schedule_stabilises_the_linearisation_along_the_reference():
     idx = np.searchsorted(ref.t, times)
     Aa, Ba = augment_matrices(A[idx], B[idx], np.eye(4)[:2])
     assert np.linalg.eigvals(Aa - Ba @ gains).real.max() < 0
+
+
+def test_friction_level_bounds_the_lyapunov_derivative_at_sampled_states(design):
+    # The S-procedure claims V̇ <= −λV + μ‖w‖² for the true error dynamics and
+    # every friction ‖w‖ <= √2 τs: check it at random states, instants and
+    # frictions (rounding: 1e-9 relative to the terms).
+    from tspaper.arm.friction import DEFAULT_FRICTION
+
+    # Two values of λ near 2α, where the level is smallest (keeps the test short).
+    lams = 2 * design.pdc.alpha * np.array([0.85, 1.0])
+    out = designs.tracking_friction_bound(design, DEFAULT_FRICTION, lambdas=lams)
+    assert np.isfinite(out.level)
+    s = designs.tracking_states(design, n=4000, seed=3)
+    A, B = design.model.exact_matrices(s)
+    h = design.model.extended_memberships(s)
+    K = np.tensordot(h, design.pdc.F, axes=(1, 0))  # model coordinates, as s
+    n = design.model.states
+    xi = s[:, :n]
+    rng = np.random.default_rng(4)
+    w = rng.uniform(-1, 1, (len(s), 2)) * DEFAULT_FRICTION.tau_s
+    P = design.pdc.lyapunov
+    dxi = np.einsum("nij,nj->ni", A - B @ K, xi) + np.einsum("nij,nj->ni", B, w)
+    vdot = 2 * np.einsum("ni,ij,nj->n", xi, P, dxi)
+    V = np.einsum("ni,ij,nj->n", xi, P, xi)
+    rhs = -out.lam * V + out.mu * (w**2).sum(-1)
+    assert np.all(vdot <= rhs + 1e-9 * (np.abs(vdot) + np.abs(rhs)))
+
+
+@pytest.mark.parametrize("integral", [True, False], ids=["integral", "no integral"])
+def test_every_rate_of_the_knob_grid_is_certified(integral):
+    out = designs.tracking_error_designs(P, DEFAULT_PATH, integral=integral)
+    assert set(out) == set(designs.TRACKING_ALPHA_GRID)
+    assert all(isinstance(d, designs.TrackingDesign) for d in out.values())
+    assert all(d.in_region() for d in out.values())
+
+
+def test_certificate_table_reports_the_design_it_checks():
+    table = designs.tracking_certificates(P, DEFAULT_PATH, (1.0, 40.0), integral=False)
+    d = designs.tracking_error_design(P, DEFAULT_PATH, 1.0, integral=False)
+    assert table.loc[1.0, "outcome"] == "certified"
+    assert table.loc[1.0, "gain"] == max(np.linalg.norm(f, 2) for f in d.F)
+    assert table.loc[1.0, "simplex worst"] < 0 and table.loc[1.0, "frozen worst"] < 0
+    far = designs.tracking_error_designs(P, DEFAULT_PATH, (40.0,), integral=False)
+    certified = isinstance(far[40.0], designs.TrackingDesign)
+    assert (table.loc[40.0, "outcome"] == "certified") == certified

@@ -81,6 +81,8 @@ __all__ = [
     "tracking_sampled_rate",
     "feedforward_bound",
     "lqi_schedule",
+    "tracking_friction_bound",
+    "tracking_certificates",
     "TRACKING_SHAPE",
     "TRACKING_ALPHA_GRID",
     "TRACKING_SAMPLED_FRACTIONS",
@@ -796,8 +798,24 @@ def friction_ultimate_bound(design: RegulatorDesign, friction) -> UltimateBound:
 #: ξ = (∫e1, ∫e2, e1, e2, ė1, ė2) (rad s, rad, rad/s): the error region's
 #: half-widths, and 0.1 rad s for the integrals.
 TRACKING_SHAPE = (0.1, 0.1, 0.1, 0.1, 0.5, 0.5)
-#: Decay rates (1/s) tried for the tracking designs' range (see the tests).
-TRACKING_ALPHA_GRID = (0.2, 0.5, 1.0, 2.0, 3.0, 5.0, 7.0, 10.0, 15.0, 20.0)
+#: Decay rates (1/s) inside the certified range of both tracking designs (with
+#: the integral the solver fails from about 16 1/s; without it the LMIs are
+#: infeasible from about 36 1/s): a knob grid for the comparison (tested).
+TRACKING_ALPHA_GRID = (
+    0.2,
+    0.3,
+    0.5,
+    0.7,
+    1.0,
+    1.5,
+    2.0,
+    3.0,
+    4.0,
+    6.0,
+    8.0,
+    10.0,
+    12.0,
+)
 
 
 def feedforward_bound(params, model) -> NDArray:
@@ -843,12 +861,15 @@ class TrackingDesign:
 
     ξ = (∫e, e, ė) (or (e, ė) without the integral), e = q − q_d; the
     memberships are those of the measured q2
-    (:class:`tspaper.arm.models.TrackingErrorModel`).
+    (:class:`tspaper.arm.models.TrackingErrorModel`). :attr:`F`, :attr:`X`,
+    :meth:`gain` and :meth:`extents` are on this physical ξ; :attr:`pdc` is
+    on the model's state (κ∫e, e, ė), κ = ``model.integral_scale``, and so
+    are the checks run on it (they do not depend on the coordinates).
 
     Attributes
     ----------
     pdc : PDCDesign
-        The LMI certificate on ξ.
+        The LMI certificate on the model's state.
     torque_limit : ndarray (2,)
         |u_k| <= torque_limit[k] while ξ stays in the guaranteed ellipsoid.
     feedforward : ndarray (2,)
@@ -872,15 +893,30 @@ class TrackingDesign:
     sampled_alpha: float | None = None
     sampled_trials: tuple = ()
 
-    F = property(lambda self: self.pdc.F, doc="Gains F_i, shape (r, 2, n).")
-    X = property(lambda self: self.pdc.X, doc="LMI variable; V = ξᵀ X⁻¹ ξ.")
     model = property(lambda self: self.pdc.model, doc="The tracking-error model.")
     alpha = RegulatorDesign.alpha
     integral = property(lambda self: self.pdc.model.integral, doc="With ∫e.")
 
+    @property
+    def scaling(self) -> NDArray:
+        """S (n,): the model's state is S ξ, ξ the physical (∫e, e, ė)."""
+        m = self.model
+        return np.r_[np.full(m.offset, m.integral_scale), np.ones(4)]
+
+    @property
+    def F(self) -> NDArray:
+        """Gains F_i on the physical ξ, shape (r, 2, n): v = −Σ h_i F_i ξ."""
+        return self.pdc.F * self.scaling
+
+    @property
+    def X(self) -> NDArray:
+        """The LMI variable on the physical ξ: V = ξᵀ X⁻¹ ξ."""
+        s = self.scaling
+        return self.pdc.X / np.outer(s, s)
+
     def gain(self, x: ArrayLike) -> NDArray:
         """Blended gain Σ h_i F_i at the MEASURED arm state x (..., 4), shape (..., 2, n)."""
-        return self.pdc.gain(x)
+        return np.tensordot(self.model.memberships(x), self.F, axes=(-1, 0))
 
     def extents(self) -> NDArray:
         """Half-widths of the guaranteed ellipsoid along each component of ξ."""
@@ -904,7 +940,8 @@ def _tracking_lmis(model, budget, extra: tuple = ()) -> PDCProblem:
             *extra,
         ],
         objective="ellipsoid",
-        shape=TRACKING_SHAPE[6 - n :],
+        shape=np.r_[np.full(n - 4, model.integral_scale), np.ones(4)]
+        * TRACKING_SHAPE[6 - n :],
         solver_options=REGULATOR_SOLVER_OPTIONS,
     )
 
@@ -1081,8 +1118,8 @@ def tracking_cost_designs(
 def tracking_states(design: TrackingDesign, n: int = 4000, seed: int = 0) -> NDArray:
     """Random s = (ξ, q_d, q̇_d, q̈_d) for :func:`frozen_check`: (e, ė) in the region, t on the path.
 
-    The integral states (which the model does not depend on) are normal with
-    the ellipsoid's extents.
+    s is in the model's coordinates (κ∫e, e, ė). The integral states (which
+    the model does not depend on) are normal with the ellipsoid's extents.
     """
     model = design.model
     rng = np.random.default_rng(seed)
@@ -1090,7 +1127,7 @@ def tracking_states(design: TrackingDesign, n: int = 4000, seed: int = 0) -> NDA
     e = rng.uniform(-lim, lim, (n, 4))
     parts = [e]
     if model.integral:
-        parts.insert(0, rng.normal(size=(n, 2)) * design.extents()[:2])
+        parts.insert(0, rng.normal(size=(n, 2)) * np.sqrt(np.diag(design.pdc.X))[:2])
     t = rng.uniform(0.0, model.path.duration, n)
     ref = model.path.reference(t, model.params)
     return np.concatenate(parts + [ref.q, ref.dq, ref.ddq], -1)
@@ -1175,3 +1212,92 @@ def lqi_schedule(params, ref, omega: float, every: int = 50) -> tuple[NDArray, N
     R = np.diag(1.0 / m**2)
     gains = np.array([lqr_gain(Aa[i], Ba[i], Q, R) for i in range(len(index))])
     return ref.t[index], gains
+
+
+def tracking_friction_bound(design: TrackingDesign, friction, lambdas=None):
+    """Invariant level of the tracking design under dry friction (S-procedure).
+
+    Dry friction of static level τs enters the error dynamics as
+    −M(q)⁻¹ τ_f = B(q) (−τ_f), a matched disturbance with ‖τ_f‖ <= √2 τs
+    (Karnopp: |τ_f,k| <= τs on each joint, stuck or sliding).
+    :func:`tspaper.ts.lmi.disturbance.disturbance_level` finds the least c
+    with V̇ < 0 wherever V > c for every such τ_f, at the design's P and
+    gains. If c <= the ellipsoid level (``.fits()``), the guaranteed
+    ellipsoid stays invariant with friction, and every trajectory in it
+    ends in {ξᵀ X⁻¹ ξ <= c}: a proven ultimate bound. Sharper than
+    :func:`friction_ultimate_bound`, which bounds V̇ with the certified
+    decay rate alone.
+
+    ``lambdas`` are the S-procedure's λ tried (by default those of
+    :func:`~tspaper.ts.lmi.disturbance.disturbance_level`).
+
+    Returns
+    -------
+    tspaper.ts.lmi.disturbance.DisturbanceLevel
+    """
+    from ..ts.lmi.disturbance import disturbance_level
+
+    return disturbance_level(
+        design.pdc, float(np.sqrt(2.0) * friction.tau_s), lambdas=lambdas
+    )
+
+
+def tracking_certificates(
+    params=PAPER_PARAMS,
+    path: LPath = DEFAULT_PATH,
+    alphas: tuple = TRACKING_ALPHA_GRID,
+    integral: bool = True,
+    friction=None,
+    states: int = 4000,
+):
+    """Tabulate every check of the tracking designs over decay rates.
+
+    One row per α: the LMI outcome; for a certified design the largest gain
+    ‖F_i‖ (physical ξ), the ellipsoid's extents along e1, e2 (and ∫e1), the
+    worst values of :func:`tspaper.ts.lmi.simplex_check` and of
+    :func:`tracking_frozen_check` at ``states`` states (negative: passed),
+    the 1 kHz rate of :func:`tracking_sampled_rate` (nan if none of its grid
+    holds), and the dry-friction level of :func:`tracking_friction_bound`
+    with whether it fits in the guaranteed set.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by α.
+    """
+    import pandas as pd
+
+    from ..ts.lmi import simplex_check
+    from .friction import DEFAULT_FRICTION
+
+    friction = DEFAULT_FRICTION if friction is None else friction
+    rows = {}
+    for a, d in tracking_error_designs(params, path, alphas, integral).items():
+        if isinstance(d, Exception):
+            status = (
+                "infeasible"
+                if type(d).__name__ == "InfeasibleLMI"
+                else ("numerical failure")
+            )
+            rows[a] = {"outcome": status}
+            continue
+        try:
+            sampled = tracking_sampled_rate(d).alpha
+        except ValueError:
+            sampled = float("nan")
+        level = tracking_friction_bound(d, friction)
+        ext = d.extents()
+        o = d.model.offset
+        rows[a] = {
+            "outcome": "certified",
+            "gain": float(max(np.linalg.norm(f, 2) for f in d.F)),
+            "extent e1 (rad)": float(ext[o]),
+            "extent e2 (rad)": float(ext[o + 1]),
+            "extent ∫e1 (rad s)": float(ext[0]) if o else float("nan"),
+            "simplex worst": simplex_check(d.pdc).worst,
+            "frozen worst": tracking_frozen_check(d, states).worst,
+            "sampled alpha (1 kHz)": float(sampled),
+            "friction level": level.level,
+            "friction fits": level.fits(d.ellipsoid_level),
+        }
+    return pd.DataFrame(rows).T.rename_axis("alpha")
