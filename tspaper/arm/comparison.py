@@ -367,8 +367,8 @@ _BANDWIDTHS = tuple(np.round(np.geomspace(2.0, 128.0, 13), 6))
 #: Decay rates of the certified T-S family; each point is its own certified design.
 _ALPHAS = (0.2, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0)
 #: Decay rates of the tracking-error designs, up to the largest certified one
-#: (4 1/s with the integral, 32 1/s without; tests/test_arm_tracking.py).
-_TRACKING_ALPHAS_I = tuple(np.round(np.geomspace(0.2, 4.0, 9), 6))
+#: (16 1/s with the integral, 36 1/s without; tests/test_arm_tracking.py).
+_TRACKING_ALPHAS_I = tuple(np.round(np.geomspace(0.2, 12.0, 13), 6))
 _TRACKING_ALPHAS = tuple(np.round(np.geomspace(0.2, 32.0, 12), 6))
 
 FAMILIES: dict[str, Family] = {

@@ -1068,6 +1068,9 @@ def _cost_solve(params, path: LPath, omega: float):
     # Scale the weights so that the LQ ellipsoid of the mean vertex,
     # {ξ : c ξᵀ P ξ <= 1}, just reaches the error region: the cost blocks
     # then act on the same scale as the region and torque constraints.
+    # The model's integral states are κ∫e: the weights in its coordinates.
+    s = np.r_[np.full(model.offset, model.integral_scale), np.ones(4)]
+    Q = Q / np.outer(s, s)
     P = solve_continuous_are(model.A.mean(0), model.B.mean(0), Q, R)
     extent2 = np.diag(np.linalg.inv(P))[2:]
     c = float(np.max(extent2 / model.limits[2:] ** 2))

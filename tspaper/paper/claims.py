@@ -456,14 +456,17 @@ FAIR_BASELINE = "pid+FF"
 
 @claim("ts_beats_pid", "path_coincides", "velocity_similar")
 def section5(params=PAPER_PARAMS, fair=None) -> Evidence:
-    """Judge section 5's three claims at the operating points of a fair comparison.
+    """Judge section 5's three claims for the best certified T-S family.
 
     ``fair`` is a :class:`tspaper.arm.comparison.FairComparison` (default:
-    computed on the nominal arm). Each claim holds for the certified T-S
-    law against the PID with the same feedforward, :data:`FAIR_BASELINE`.
+    computed on the nominal arm). The T-S family is the certified one whose
+    frontier is closest to :data:`FAIR_BASELINE`'s
+    (:func:`tspaper.arm.comparison.best_ts_family`); each claim is judged
+    against the PID with the same feedforward, over the whole frontier for
+    the tracking error and at the budget for the path and the velocities.
     ``data["judged"]`` holds, per claim, ``fair``, ``plain`` (the same
     against the article's plain PID, a side note) and ``detail``;
-    ``data["fair"]`` the comparison.
+    ``data["fair"]`` the comparison and ``data["best"]`` the family.
     """
     from ..arm import comparison
     from .audit import comparison_setup
@@ -471,49 +474,68 @@ def section5(params=PAPER_PARAMS, fair=None) -> Evidence:
     fair = (
         comparison.fair_comparison(comparison_setup(params)) if fair is None else fair
     )
-    judged = fair_items(fair, params)
+    best, judged = fair_items(fair, params)
     return Evidence(
         {k: v["fair"] for k, v in judged.items()},
-        {"fair_items": judged},
-        {"judged": judged, "fair": fair},
+        {
+            "fair_items": judged,
+            "best_ts_family": best,
+            "reasons": {k: v["detail"] for k, v in judged.items()},
+        },
+        {"judged": judged, "fair": fair, "best": best},
     )
 
 
-def fair_items(fair, params) -> dict[str, dict]:
+def fair_items(fair, params) -> tuple[str, dict[str, dict]]:
     """Judge the three section-5 claims against the fair and the plain baseline.
 
-    Each item holds ``fair`` (the claim holds for the certified T-S law
-    against :data:`FAIR_BASELINE`), ``plain`` (the same against the
-    article's plain PID) and ``detail``. ``fair`` is a
-    :class:`tspaper.arm.comparison.FairComparison`.
+    Returns the best certified T-S family and, per claim, ``fair`` (the
+    claim holds for it against :data:`FAIR_BASELINE`), ``plain`` (the same
+    against the article's plain PID) and ``detail``, which states the
+    frontier ratio range. ``ts_beats_pid`` holds if the T-S frontier lies
+    below the baseline's at every budget where both were swept;
+    ``path_coincides`` if, at the budget, the T-S tip deviation is below a
+    tenth of the baseline's; ``velocity_similar`` if the velocity RMSEs at
+    the budget are within a factor of 2.
     """
-    ts = fair.runs["ts"].rmse[0]
-    dev_ts = fair.tip_deviation("ts", params)
+    from ..arm import comparison
+
+    ratios = comparison.frontier_ratios(fair)
+    best = comparison.best_ts_family(ratios)
+    ts = fair.runs[best].rmse[0]
+    dev_ts = fair.tip_deviation(best, params)
     out = {}
     for key, base in (("fair", FAIR_BASELINE), ("plain", "pid")):
         b = fair.runs[base].rmse[0]
         dev_b = fair.tip_deviation(base, params)
-        ratios = [float(b[k] / ts[k]) for k in (2, 3)]
+        vel = [float(b[k] / ts[k]) for k in (2, 3)]
+        fr = comparison.frontier_ratio(fair.frontiers[best], fair.frontiers[base])
+        span = (
+            f"frontier ratio {best} / {base} {fr.minimum:.2g} to {fr.maximum:.2g} "
+            f"(median {fr.median:.2g}) over budgets {fr.low:.3g} to {fr.high:.3g} "
+            "N² m² s"
+            if len(fr.ratio)
+            else f"the frontiers of {best} and {base} do not overlap"
+        )
         out[key] = {
-            "ts_beats_pid": (
-                bool(ts[0] < b[0] and ts[1] < b[1]),
-                f"RMSE q1, q2: T-S {ts[0]:.3g}, {ts[1]:.3g}; {base} "
-                f"{b[0]:.3g}, {b[1]:.3g} rad",
-            ),
+            "ts_beats_pid": (bool(len(fr.ratio)) and fr.maximum < 1.0, span),
             "path_coincides": (
                 bool(dev_ts < 0.1 * dev_b),
-                f"largest tip deviation: T-S {dev_ts:.3g} m, {base} {dev_b:.3g} m",
+                f"largest tip deviation at the budget: {best} {dev_ts:.2g} m, "
+                f"{base} {dev_b:.2g} m; {span}",
             ),
             "velocity_similar": (
-                bool(all(0.5 <= r <= 2.0 for r in ratios)),
-                f"velocity RMSE {base}/T-S: " + ", ".join(f"{r:.3g}" for r in ratios),
+                bool(all(0.5 <= r <= 2.0 for r in vel)),
+                f"velocity RMSE {base} / {best} at the budget: "
+                + ", ".join(f"{r:.2g}" for r in vel)
+                + f"; {span}",
             ),
         }
-    return {
+    return best, {
         k: {
             "fair": out["fair"][k][0],
             "plain": out["plain"][k][0],
-            "detail": out["fair"][k][1] + " (plain PID: " + out["plain"][k][1] + ")",
+            "detail": out["fair"][k][1],
         }
         for k in out["fair"]
     }
@@ -687,6 +709,7 @@ def scorecard(computed: Computed | Mapping | None = None) -> list[Verdict]:
         If a claim in the registry has no computed value.
     """
     computed = compute() if computed is None else computed
+    reasons = getattr(computed, "details", {}).get("reasons", {})
     done: dict[str, str] = {}
     rows = []
     for e in load_registry():
@@ -694,6 +717,7 @@ def scorecard(computed: Computed | Mapping | None = None) -> list[Verdict]:
             raise KeyError(f"claim {e['id']!r} has no computed value")
         ours = computed[e["id"]]
         verdict, detail = _verdict_of(e, ours, done)
+        detail = detail or reasons.get(e["id"], "")
         done[e["id"]] = verdict
         pub = _published(e)
         if e["kind"] == "consistent":

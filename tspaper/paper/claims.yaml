@@ -132,7 +132,7 @@
   cell: cell-rejudged
   kind: claim
   published: joint-angle RMSE much smaller with T-S
-  why: certified T-S against the PID with the same feedforward, at equal effort and with sensor noise; the plain PID is a side note in the comparison chapter, and the first version's gains beat it without noise (simulation chapter)
+  why: the best certified T-S family (integral action, designed on the tracking error) against the PID with the same feedforward, read off the whole frontiers with sensor noise; holds only if T-S is better at every budget compared
 - id: path_coincides
   item: T-S path nearly coincides with the reference, PID deviates
   where: section 5, Fig. 2
@@ -140,7 +140,7 @@
   cell: cell-rejudged
   kind: claim
   published: T-S tip error far below PID's
-  why: largest tip deviation of T-S below a tenth of that of the PID with the same feedforward, at equal effort
+  why: largest tip deviation of the best certified T-S family below a tenth of that of the PID with the same feedforward, each at its best point within the budget
 - id: velocity_similar
   item: Velocity RMSE similar for both controllers
   where: section 5, Figs. 9-12
@@ -148,7 +148,7 @@
   cell: cell-rejudged
   kind: claim
   published: velocity RMSEs of T-S and PID within a factor of two
-  why: ratio of velocity RMSEs, PID with the same feedforward over T-S, at equal effort
+  why: ratio of velocity RMSEs, PID with the same feedforward over the best certified T-S family, each at its best point within the budget
 - id: stability_disturbed
   item: Stability guaranteed with the friction disturbance
   where: abstract and section 6
