@@ -1,0 +1,150 @@
+"""The arm's sampled-data proofs: its Lipschitz constants, proven by interval arithmetic.
+
+Holds :func:`matrix_lipschitz` (‖A(x) − A(x')‖ and ‖B(x) − B(x')‖ per unit
+‖x − x'‖ over the region, from interval enclosures of ∂A/∂x, ∂B/∂x),
+:func:`sampled_proof` (:func:`tspaper.ts.lmi.sampled.proven_sampled_certificate`
+for a regulator design) and :func:`proven_period` (the largest period it
+proves). The generic argument is in :mod:`tspaper.ts.lmi.sampled`.
+"""
+
+from __future__ import annotations
+
+import itertools
+from functools import lru_cache
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ..ts.interval import INTERVAL_BACKEND, box_variables, slope_of_sine
+from ..ts.lmi.sampled import (
+    PlantLipschitz,
+    SampledProof,
+    maximal_period,
+    proven_sampled_certificate,
+)
+from ..ts.region import Region
+from . import dynamics
+from .params import PAPER_PARAMS
+
+__all__ = ["matrix_lipschitz", "sampled_proof", "proven_period", "error_dynamics"]
+
+#: Sub-boxes per axis (e1, e2, ė1, ė2) of the interval enclosures.
+PIECES = (4, 8, 2, 2)
+
+
+def _entry_gradients(params, lo, hi, xs) -> tuple[np.ndarray, np.ndarray]:
+    """max |∂A_ab/∂e_c|, max |∂B_ab/∂e_c| over one sub-box, shapes (2, 4, 4), (2, 2, 4)."""
+    e1, e2, v1, v2 = box_variables(lo, hi)
+    q1, q2 = e1 + xs[0], e2 + xs[1]
+    s1 = slope_of_sine(q1, xs[0])
+    s12 = slope_of_sine(q1 + q2, xs[0] + xs[1])
+    z = dynamics._premise_list(q1, q2, v1, v2, params, INTERVAL_BACKEND, s1, s12)
+    a_rows, b_rows = dynamics._matrix_entries(z, params)
+    ga = np.array([[d.grad_bounds() for d in row] for row in a_rows])
+    gb = np.array([[d.grad_bounds() for d in row] for row in b_rows])
+    return ga, gb
+
+
+@lru_cache(maxsize=16)
+def _lipschitz(params, box: tuple, set_point: tuple, pieces: tuple) -> PlantLipschitz:
+    box = np.asarray(box, float)
+    xs = np.asarray(set_point, float)
+    edges = [np.linspace(-b, b, k + 1) for b, k in zip(box, pieces)]
+    DA = np.zeros((2, 4, 4))
+    DB = np.zeros((2, 2, 4))
+    for idx in itertools.product(*(range(k) for k in pieces)):
+        lo = [edges[c][i] for c, i in enumerate(idx)]
+        hi = [edges[c][i + 1] for c, i in enumerate(idx)]
+        ga, gb = _entry_gradients(params, lo, hi, xs)
+        DA, DB = np.maximum(DA, ga), np.maximum(DB, gb)
+    # ‖A(x) − A(x')‖ <= ‖Σ_c D_c |Δ_c|‖ <= sqrt(Σ_c ‖D_c‖²) ‖Δ‖ (rows 1–2 are constant).
+    lA = float(np.sqrt(sum(np.linalg.norm(DA[..., c], 2) ** 2 for c in range(4))))
+    lB = float(np.sqrt(sum(np.linalg.norm(DB[..., c], 2) ** 2 for c in range(4))))
+    how = (
+        f"interval enclosures of dA/dx, dB/dx (mpmath, outward rounding) on "
+        f"{int(np.prod(pieces))} sub-boxes"
+    )
+    return PlantLipschitz(lA, lB, how)
+
+
+def matrix_lipschitz(
+    params=PAPER_PARAMS,
+    region: Region | None = None,
+    set_point: ArrayLike = (0.0, 0.0),
+    pieces: tuple = PIECES,
+) -> PlantLipschitz:
+    """Lipschitz constants of e -> A(e), B(e) of the error dynamics on ``region``, proven.
+
+    A(e), B(e) are :func:`tspaper.arm.dynamics.state_matrices_from_premises` at
+    :func:`tspaper.arm.dynamics.error_premise_variables` (the matrices the
+    T-S models in error coordinates cover). Each entry's gradient is enclosed
+    by interval arithmetic on ``pieces`` sub-boxes of the region, the gravity
+    slopes through :func:`tspaper.ts.interval.slope_of_sine`.
+    """
+    from .designs import REGULATOR_REGION
+
+    region = REGULATOR_REGION if region is None else region
+    if not region.is_centred:
+        raise ValueError("the region of errors must be centred at zero")
+    xs = tuple(float(v) for v in np.asarray(set_point, float)[:2])
+    return _lipschitz(
+        params, tuple(region.box[:, 1].tolist()), xs, tuple(int(k) for k in pieces)
+    )
+
+
+def sampled_proof(
+    design, period: float | None = None, alpha: float | None = None
+) -> SampledProof:
+    """:func:`tspaper.ts.lmi.sampled.proven_sampled_certificate` for a regulator design.
+
+    At the design's sampling period and its continuous-time rate unless given.
+    """
+    pdc = design.pdc
+    T = design.sample_period if period is None else float(period)
+    a = pdc.alpha if alpha is None else float(alpha)
+    return proven_sampled_certificate(
+        pdc.A,
+        pdc.B,
+        pdc.F,
+        pdc.X,
+        T,
+        alpha=a,
+        level=design.ellipsoid_level,
+        box=pdc.region.box[:, 1],
+        lipschitz=matrix_lipschitz(
+            getattr(design, "params", PAPER_PARAMS), pdc.region, design.set_point
+        ),
+        uncertainty=pdc.uncertainty,
+        relaxation=pdc.relaxation,
+        multiplier=pdc.multiplier,
+    )
+
+
+def proven_period(design, alpha: float = 0.0, lo: float = 1e-7) -> float:
+    """Largest period (s) at which :func:`sampled_proof` proves decay at ``alpha``.
+
+    Bisection on a log scale between ``lo`` and the design's period.
+
+    Raises
+    ------
+    ValueError
+        If not proven even at ``lo``.
+    """
+    hi = design.sample_period
+    k = maximal_period(
+        lambda lt: sampled_proof(design, float(np.exp(lt)), alpha).proven,
+        float(np.log(lo)),
+        float(np.log(hi)),
+        tol=0.05,
+    )
+    return float(np.exp(k))
+
+
+def error_dynamics(design, params=PAPER_PARAMS):
+    """f(e, v): the arm in error coordinates, v = u − G(q*) (for one-step tests)."""
+    xs, offset = design.set_point, design.offset
+
+    def f(e, v):
+        return dynamics.forward_dynamics(xs + e, offset + v, params)
+
+    return f
