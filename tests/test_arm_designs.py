@@ -18,7 +18,7 @@ def certified():
 
 @pytest.fixture(scope="module")
 def regulator():
-    return designs.certified_design(P)
+    return designs.largest_set_design(P)
 
 
 def test_regulator_meets_the_targets_of_its_specification(regulator):
@@ -276,3 +276,33 @@ def test_descriptor_least_scale_bound_holds_on_its_ellipsoid():
     u = np.abs(np.einsum("jkab,nb->njka", d.F, e)).max(axis=(0, 1, 2))
     # Solver tolerance: 1e-6 relative slack on the bound.
     assert np.all(u <= d.scale * lim * (1 + 1e-6))
+
+
+def test_choose_design_picks_the_smallest_rate_meeting_the_criteria():
+    """Around CHOSEN_ALPHA the guaranteed settle time crosses SETTLE_TIME there."""
+    a = designs.CHOSEN_ALPHA
+    choice = designs.choose_design(P, alphas=(round(a - 0.1, 1), a, round(a + 0.1, 1)))
+    assert choice.alpha == a
+    assert not choice.table["meets the criteria"].iloc[0]
+
+
+def test_certified_design_meets_the_criteria_on_the_true_arm():
+    """From the rest-box corners the true arm at 1 kHz settles to 0.01 rad within 3 s."""
+    d = designs.certified_design(P)
+    assert designs.guaranteed_settle_time(d) <= designs.SETTLE_TIME
+    runs, settle = designs.settle_runs(d)
+    assert settle.max() <= designs.SETTLE_TIME
+    peak = np.max([np.abs(r.u).max(axis=0) for r in runs], axis=0)
+    assert np.all(peak <= d.torque_limit)
+
+
+def test_rest_box_corners_lie_on_the_ellipsoid(regulator):
+    """The rest box is the largest: its worst corner has eᵀ P e = c (to 1e-9)."""
+    beta = designs.rest_guarantee(regulator).rest_box
+    corners = [[s1 * beta, s2 * beta, 0, 0] for s1 in (-1, 1) for s2 in (-1, 1)]
+    assert abs(np.max(regulator.in_ellipsoid(np.array(corners))) - 1) < 1e-9
+
+
+def test_fastest_mode_over_all_pairs_is_at_least_the_diagonal_one(regulator):
+    modes = designs.fastest_modes(regulator)
+    assert modes["all pairs"] >= modes["diagonal pairs"] > 0

@@ -33,6 +33,18 @@ from .trajectory import DEFAULT_PATH, LPath
 __all__ = [
     "RegulatorDesign",
     "certified_design",
+    "largest_set_design",
+    "SETTLE_TOLERANCE",
+    "SETTLE_TIME",
+    "CHOICE_ALPHAS",
+    "CHOSEN_ALPHA",
+    "RestGuarantee",
+    "rest_guarantee",
+    "guaranteed_settle_time",
+    "DesignChoice",
+    "choose_design",
+    "fastest_modes",
+    "settle_runs",
     "set_point_design",
     "regulator_problem",
     "legacy_design",
@@ -350,8 +362,10 @@ def design_times(params=PAPER_PARAMS, repeat: int = 1) -> dict:
 
 
 @lru_cache(maxsize=4)
-def certified_design(params=PAPER_PARAMS) -> RegulatorDesign:
-    """Design the regulator to the origin (arm hanging down) that the arm can run.
+def largest_set_design(params=PAPER_PARAMS) -> RegulatorDesign:
+    """Design the regulator to the origin with the largest guaranteed set (slow decay).
+
+    The largest-set end of the trade-off (formerly ``certified_design``).
 
     Model: :func:`tspaper.arm.models.gravity_model` (16 rules, gravity as
     premises, Coriolis terms as rigorous uncertainty) on
@@ -769,3 +783,187 @@ def friction_ultimate_bound(design: RegulatorDesign, friction) -> UltimateBound:
         bool(level <= np.sqrt(design.ellipsoid_level)),
         ellipsoid_extents(design.X, level**2),
     )
+
+
+#: The user's criteria: |q_i| <= SETTLE_TOLERANCE rad within SETTLE_TIME s from any
+#: rest state of the guaranteed set, under the torque limits, at 1 kHz.
+SETTLE_TOLERANCE = 0.01
+SETTLE_TIME = 3.0
+#: Decay rates (1/s) :func:`choose_design` tries.
+CHOICE_ALPHAS = tuple(round(1.0 + 0.1 * k, 1) for k in range(11))
+#: The rate :func:`choose_design` picks on the paper's arm (a test re-derives it).
+CHOSEN_ALPHA = 1.4
+
+
+@dataclass(frozen=True)
+class RestGuarantee:
+    """What the guaranteed ellipsoid {eᵀ P e <= c} says about rest states.
+
+    Attributes
+    ----------
+    projections : ndarray (4,)
+        sqrt(c X_kk): the largest |e_k| anywhere in the set.
+    rest_extents : ndarray (2,)
+        The largest |q_k − q_k*| at rest with the other angle at q*
+        (the slice q̇ = 0).
+    rest_box : float
+        The largest β with every rest state |q_k − q_k*| <= β inside the set.
+    """
+
+    projections: NDArray
+    rest_extents: NDArray
+    rest_box: float
+
+
+def rest_guarantee(design: RegulatorDesign) -> RestGuarantee:
+    """:class:`RestGuarantee` of a design: a box lies in the ellipse iff its corners do."""
+    c = design.ellipsoid_level
+    P = design.pdc.lyapunov
+    Pq = P[:2, :2]
+    corners = np.array([[1.0, 1.0], [1.0, -1.0]])
+    beta = float(np.sqrt(c / np.einsum("ni,ij,nj->n", corners, Pq, corners).max()))
+    return RestGuarantee(
+        ellipsoid_extents(design.X, c),
+        np.sqrt(c / np.diag(Pq)),
+        beta,
+    )
+
+
+def guaranteed_settle_time(
+    design: RegulatorDesign, tolerance: float = SETTLE_TOLERANCE
+) -> float:
+    """Time after which |q_k − q_k*| <= tolerance from any start in the set (s).
+
+    V(t) <= e^{−2αt} c, so |e_k(t)| <= e^{−αt} sqrt(c X_kk); α is
+    :attr:`RegulatorDesign.alpha` (the continuous-time rate; the sampled loop
+    is checked in simulation, see :mod:`tspaper.arm.sampling`).
+    """
+    ext = rest_guarantee(design).projections[:2].max()
+    return float(max(np.log(ext / tolerance), 0.0) / design.alpha)
+
+
+def fastest_modes(design: RegulatorDesign) -> dict:
+    """max |λ| of A_i − B_i F_j: diagonal pairs, all pairs, and diagonal with Δ at its vertices.
+
+    The pole disk binds the blended nominal loops Σ h_i h_j (A_i − B_i F_j)
+    for each fixed h (the diagonal pairs are the blends at the vertices); it
+    does not bind the off-diagonal pairs alone nor the uncertainty.
+    """
+    import itertools
+
+    from ..ts.lmi import closed_loop_eigenvalues
+
+    pdc = design.pdc
+    eig = np.abs(closed_loop_eigenvalues(pdc))
+    r = pdc.rules
+    unc = pdc.uncertainty
+    worst_unc = 0.0
+    if unc is not None:
+        for d in itertools.product([-1.0, 1.0], repeat=unc.channels):
+            dA = unc.matrix(np.array(d))
+            for i in range(r):
+                Acl = pdc.A[i] + dA - pdc.B[i] @ pdc.F[i]
+                worst_unc = max(worst_unc, float(np.abs(np.linalg.eigvals(Acl)).max()))
+    return {
+        "diagonal pairs": float(eig[np.arange(r), np.arange(r)].max()),
+        "all pairs": float(eig.max()),
+        "diagonal, uncertainty at its vertices": worst_unc,
+    }
+
+
+@dataclass(frozen=True)
+class DesignChoice:
+    """:func:`choose_design`: the trade-off scanned and the design chosen.
+
+    Attributes
+    ----------
+    table : pandas.DataFrame
+        One row per decay rate: outcome, rest box, projections, guaranteed
+        settle time, gain norm, whether the criteria hold.
+    alpha : float or None
+        The chosen rate (None if no rate meets the criteria).
+    design : RegulatorDesign or None
+    """
+
+    table: object
+    alpha: float | None
+    design: RegulatorDesign | None
+
+
+def choose_design(
+    params=PAPER_PARAMS,
+    tolerance: float = SETTLE_TOLERANCE,
+    settle_time: float = SETTLE_TIME,
+    alphas: tuple = CHOICE_ALPHAS,
+) -> DesignChoice:
+    """Pick the design point by the criteria, from the decay-rate end of the trade-off.
+
+    Criteria: |q − q*| <= ``tolerance`` within ``settle_time`` from any start
+    in the guaranteed set (:func:`guaranteed_settle_time`), under the torque
+    limits (the LMIs impose them on the set). Among the rates of ``alphas``
+    that meet them, the one with the largest rest box
+    (:func:`rest_guarantee`) is chosen.
+    """
+    import pandas as pd
+
+    prob, offset, limit = _set_point_problem(params, (0.0, 0.0))
+    rows, best = {}, (None, None, -1.0)
+    for a in alphas:
+        out = prob.try_solve(a)
+        if out.design is None:
+            rows[a] = {"outcome": out.status}
+            continue
+        d = RegulatorDesign(out.design, np.zeros(4), offset, limit, SAMPLE_PERIOD, 1.0)
+        g = rest_guarantee(d)
+        ts = guaranteed_settle_time(d, tolerance)
+        meets = ts <= settle_time
+        rows[a] = {
+            "outcome": out.status,
+            "rest box (rad)": g.rest_box,
+            "|q1| projection (rad)": g.projections[0],
+            "|q2| projection (rad)": g.projections[1],
+            "guaranteed settle time (s)": ts,
+            "gain norm (N m/rad)": out.design.gain_norm,
+            "meets the criteria": bool(meets),
+        }
+        if meets and g.rest_box > best[2]:
+            best = (a, d, g.rest_box)
+    table = pd.DataFrame(rows).T
+    table.index.name = "alpha (1/s)"
+    return DesignChoice(table, best[0], best[1])
+
+
+@lru_cache(maxsize=4)
+def certified_design(params=PAPER_PARAMS) -> RegulatorDesign:
+    """The regulator worth running: the design point chosen by the stated criteria.
+
+    :func:`set_point_design` at :data:`CHOSEN_ALPHA`, the rate
+    :func:`choose_design` picks for |q| <= :data:`SETTLE_TOLERANCE` rad within
+    :data:`SETTLE_TIME` s from any rest state of its guaranteed set, under
+    the torque limits. Proven in continuous time on its set; the loop sampled
+    at 1 kHz is checked in simulation (:func:`settle_runs`), not proven
+    (:func:`tspaper.arm.sampling.sampled_proof` refuses it).
+    """
+    return set_point_design(params, (0.0, 0.0), CHOSEN_ALPHA)
+
+
+def settle_runs(design: RegulatorDesign, t_final: float = SETTLE_TIME + 1.0, params=PAPER_PARAMS):
+    """Runs on the true arm from the corners of the rest box, at 1 kHz with saturation.
+
+    Returns
+    -------
+    runs : list
+    settle : ndarray
+        Per run, the first time after which |q − q*| <= SETTLE_TOLERANCE stays.
+    """
+    beta = rest_guarantee(design).rest_box
+    starts = design.set_point + np.array(
+        [[s1 * beta, s2 * beta, 0.0, 0.0] for s1 in (-1, 1) for s2 in (-1, 1)]
+    )
+    runs = regulation_runs(design, starts, t_final, params)
+    settle = []
+    for r in runs:
+        err = np.abs(r.x[:, :2] - design.set_point[:2]).max(axis=1)
+        out = np.nonzero(err > SETTLE_TOLERANCE)[0]
+        settle.append(0.0 if len(out) == 0 else float(r.t[min(out[-1] + 1, len(r.t) - 1)]))
+    return runs, np.array(settle)

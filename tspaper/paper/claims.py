@@ -379,12 +379,13 @@ def stability_disturbed(params=PAPER_PARAMS, regulator=None) -> Evidence:
     The regulator's certificate excludes dry friction; its input-to-state
     bound (:func:`tspaper.arm.designs.friction_ultimate_bound`, in
     ``data["bound"]``) is certified only if it lies inside the guaranteed
-    ellipsoid. ``regulator`` defaults to ``certified_design(params)``.
+    ellipsoid. ``regulator`` defaults to ``largest_set_design(params)`` (the largest-set
+    end of the trade-off; continuous time, the sampled loop only checked).
     """
     from ..arm import designs
     from ..arm.friction import DEFAULT_FRICTION
 
-    regulator = designs.certified_design(params) if regulator is None else regulator
+    regulator = designs.largest_set_design(params) if regulator is None else regulator
     bound = designs.friction_ultimate_bound(regulator, DEFAULT_FRICTION)
     return Evidence({"stability_disturbed": bool(bound.fits)}, data={"bound": bound})
 
