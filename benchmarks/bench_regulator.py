@@ -55,16 +55,44 @@ def main(repeat=3):
         f"(best of {repeat}; solver {pdc.solve_time:.2f} s)  (target <= 1 s)"
     )
 
-    def fresh_design():
+    def fresh_chosen():
         designs.certified_design.cache_clear()
         designs._set_point_problem.cache_clear()
         return designs.certified_design(P)
 
+    t_all, c_all, chosen = timed(fresh_chosen, 1)
+    print(
+        f"  certified_design (the chosen design, alpha = {chosen.alpha:.1f}) from "
+        f"scratch: {t_all:6.2f} s wall, {c_all:6.2f} s CPU (target <= 2 s)"
+    )
+    g = designs.rest_guarantee(chosen)
+    print(
+        f"  its rest box {g.rest_box:.3f} rad, guaranteed settle "
+        f"{designs.guaranteed_settle_time(chosen):.2f} s"
+    )
+
+    def fresh_design():
+        designs.largest_set_design.cache_clear()
+        designs._set_point_problem.cache_clear()
+        return designs.largest_set_design(P)
+
     t_all, c_all, d = timed(fresh_design, 1)
     print(
-        f"  certified_design from scratch (compile, solve, sampled-rate search): "
+        f"  largest_set_design from scratch (compile, solve, sampled-rate search): "
         f"{t_all:6.2f} s wall, {c_all:6.2f} s CPU"
     )
+    from tspaper.arm import sampling
+
+    sampling._lipschitz.cache_clear()
+    for T in (d.sample_period, 1e-7):
+        t, c, proof = timed(lambda: sampling.sampled_proof(d, T, 0.0), 1)
+        print(
+            f"  rigorous sampled check at T = {T:g} s (Lipschitz proof included): "
+            f"{t:6.2f} s wall, {c:6.2f} s CPU (target <= 5 s); remainder "
+            f"{proof.remainder.rho:.3g}, needed contraction {proof.contraction:.9f}: "
+            f"{proof.reason}"
+        )
+        sampling._lipschitz.cache_clear()
     pdc = d.pdc
     r = pdc.rules
     poles = lmi.closed_loop_eigenvalues(pdc)[np.arange(r), np.arange(r)]

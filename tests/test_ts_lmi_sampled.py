@@ -1,7 +1,6 @@
 """Tests of the proven sampled-data certificate (tspaper.ts.lmi.sampled)."""
 
 import numpy as np
-import pytest
 
 from tspaper.ts.lmi import zoh_vertices
 from tspaper.ts.lmi.sampled import (
@@ -28,7 +27,9 @@ def _spectral_radius(T):
 
 def test_literature_maximal_period_is_reproduced():
     """The largest period with a discrete Lyapunov matrix is 1.729 (to 1e-3)."""
-    h = maximal_period(lambda T: discrete_lyapunov_search(A, B, F, T).feasible, 0.5, 3.0, 1e-4)
+    h = maximal_period(
+        lambda T: discrete_lyapunov_search(A, B, F, T).feasible, 0.5, 3.0, 1e-4
+    )
     assert abs(h - PUBLISHED_MAXIMAL_PERIOD) < 1e-3
 
 
@@ -41,7 +42,10 @@ def test_period_known_to_fail_is_refused():
 def test_delay_of_one_sample_matches_the_spectral_radius():
     """With one sample of delay the bound is where the augmented loop's radius is one."""
     h = maximal_period(
-        lambda T: discrete_lyapunov_search(A, B, F, T, delay=True).feasible, 0.1, 3.0, 1e-4
+        lambda T: discrete_lyapunov_search(A, B, F, T, delay=True).feasible,
+        0.1,
+        3.0,
+        1e-4,
     )
 
     def radius(T):
@@ -55,14 +59,20 @@ def test_delay_of_one_sample_matches_the_spectral_radius():
 def test_remainder_vanishes_for_a_linear_plant():
     """One vertex, no uncertainty, zero Lipschitz constants: the ZOH model is exact."""
     rem = remainder_bound(
-        A, B, F, 0.5, lyapunov=np.eye(2), level=1.0, box=[10.0, 10.0],
+        A,
+        B,
+        F,
+        0.5,
+        lyapunov=np.eye(2),
+        level=1.0,
+        box=[10.0, 10.0],
         lipschitz=PlantLipschitz(0.0, 0.0),
     )
     assert rem.rho == 0.0
 
 
 def test_remainder_bound_holds_on_a_pendulum():
-    """x' = [q̇, −sin q − 0.1 q̇ + u]: ‖x(T) − model‖ <= ρ‖x0‖ at 300 sampled states.
+    """X' = [q̇, −sin q − 0.1 q̇ + u]: ‖x(T) − model‖ <= ρ‖x0‖ at 300 sampled states.
 
     Two-vertex sector model of sin q / q on |q| <= 1; ‖A(x) − A(x')‖ <=
     max |d(sin q / q)/dq| |q − q'| <= 0.44 |q − q'| there (|d sinc| < 0.44).
@@ -73,7 +83,13 @@ def test_remainder_bound_holds_on_a_pendulum():
     Fv = np.array([[[2.0, 1.5]], [[2.5, 1.5]]])
     T = 0.05
     rem = remainder_bound(
-        Av, Bv, Fv, T, lyapunov=np.eye(2), level=0.64, box=[1.0, 2.0],
+        Av,
+        Bv,
+        Fv,
+        T,
+        lyapunov=np.eye(2),
+        level=0.64,
+        box=[1.0, 2.0],
         lipschitz=PlantLipschitz(0.44, 0.0),
     )
     Phi, Gam = zoh_vertices(Av, Bv, T)
@@ -85,7 +101,9 @@ def test_remainder_bound_holds_on_a_pendulum():
         s = np.sinc(x0[0] / np.pi)
         h = np.array([(1 - s) / (1 - lo), (s - lo) / (1 - lo)])
         u = -np.einsum("i,imn,n->m", h, Fv, x0)
-        nominal = np.einsum("i,imn,n->m", h, Phi, x0) + np.einsum("i,imn,n->m", h, Gam, u)
+        nominal = np.einsum("i,imn,n->m", h, Phi, x0) + np.einsum(
+            "i,imn,n->m", h, Gam, u
+        )
 
         def f(x, v):
             return np.array([x[1], -np.sin(x[0]) - 0.1 * x[1] + v[0]])

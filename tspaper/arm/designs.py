@@ -843,7 +843,7 @@ def guaranteed_settle_time(
 
 
 def fastest_modes(design: RegulatorDesign) -> dict:
-    """max |λ| of A_i − B_i F_j: diagonal pairs, all pairs, and diagonal with Δ at its vertices.
+    """Max |λ| of A_i − B_i F_j: diagonal pairs, all pairs, and diagonal with Δ at its vertices.
 
     The pole disk binds the blended nominal loops Σ h_i h_j (A_i − B_i F_j)
     for each fixed h (the diagonal pairs are the blends at the vertices); it
@@ -935,7 +935,7 @@ def choose_design(
 
 @lru_cache(maxsize=4)
 def certified_design(params=PAPER_PARAMS) -> RegulatorDesign:
-    """The regulator worth running: the design point chosen by the stated criteria.
+    """Design the regulator worth running: the point chosen by the stated criteria.
 
     :func:`set_point_design` at :data:`CHOSEN_ALPHA`, the rate
     :func:`choose_design` picks for |q| <= :data:`SETTLE_TOLERANCE` rad within
@@ -947,8 +947,10 @@ def certified_design(params=PAPER_PARAMS) -> RegulatorDesign:
     return set_point_design(params, (0.0, 0.0), CHOSEN_ALPHA)
 
 
-def settle_runs(design: RegulatorDesign, t_final: float = SETTLE_TIME + 1.0, params=PAPER_PARAMS):
-    """Runs on the true arm from the corners of the rest box, at 1 kHz with saturation.
+def settle_runs(
+    design: RegulatorDesign, t_final: float = SETTLE_TIME + 1.0, params=PAPER_PARAMS
+):
+    """Run the true arm from the corners of the rest box, at 1 kHz with saturation.
 
     Returns
     -------
@@ -965,5 +967,7 @@ def settle_runs(design: RegulatorDesign, t_final: float = SETTLE_TIME + 1.0, par
     for r in runs:
         err = np.abs(r.x[:, :2] - design.set_point[:2]).max(axis=1)
         out = np.nonzero(err > SETTLE_TOLERANCE)[0]
-        settle.append(0.0 if len(out) == 0 else float(r.t[min(out[-1] + 1, len(r.t) - 1)]))
+        settle.append(
+            0.0 if len(out) == 0 else float(r.t[min(out[-1] + 1, len(r.t) - 1)])
+        )
     return runs, np.array(settle)

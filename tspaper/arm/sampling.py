@@ -33,7 +33,7 @@ PIECES = (4, 8, 2, 2)
 
 
 def _entry_gradients(params, lo, hi, xs) -> tuple[np.ndarray, np.ndarray]:
-    """max |∂A_ab/∂e_c|, max |∂B_ab/∂e_c| over one sub-box, shapes (2, 4, 4), (2, 2, 4)."""
+    """Max |∂A_ab/∂e_c|, max |∂B_ab/∂e_c| over one sub-box, shapes (2, 4, 4), (2, 2, 4)."""
     e1, e2, v1, v2 = box_variables(lo, hi)
     q1, q2 = e1 + xs[0], e2 + xs[1]
     s1 = slope_of_sine(q1, xs[0])

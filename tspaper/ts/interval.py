@@ -73,19 +73,21 @@ class IntervalDual:
         inv = 1 / o.value
         return IntervalDual(
             self.value * inv,
-            tuple((a * o.value - self.value * b) * inv * inv
-                  for a, b in zip(self.grad, o.grad)),
+            tuple(
+                (a * o.value - self.value * b) * inv * inv
+                for a, b in zip(self.grad, o.grad)
+            ),
         )
 
     def __rtruediv__(self, o):
         return self._lift(o, len(self.grad)) / self
 
     def bound(self) -> float:
-        """max |f| over the box."""
+        """Max |f| over the box."""
         return float(max(abs(self.value.a), abs(self.value.b)))
 
     def grad_bounds(self) -> list[float]:
-        """max |∂f/∂x_c| over the box, per variable."""
+        """Max |∂f/∂x_c| over the box, per variable."""
         return [float(max(abs(g.a), abs(g.b))) for g in self.grad]
 
 
@@ -122,9 +124,11 @@ def slope_of_sine(q: IntervalDual, q_star: float) -> IntervalDual:
 
 
 def box_variables(lo, hi) -> list[IntervalDual]:
-    """The coordinates x_c ∈ [lo_c, hi_c] of a box as interval duals (∇x_c = e_c)."""
+    """Return the coordinates x_c ∈ [lo_c, hi_c] of a box as interval duals (∇x_c = e_c)."""
     n = len(lo)
     return [
-        IntervalDual(iv.mpf([float(a), float(b)]), tuple(1 if k == c else 0 for k in range(n)))
+        IntervalDual(
+            iv.mpf([float(a), float(b)]), tuple(1 if k == c else 0 for k in range(n))
+        )
         for c, (a, b) in enumerate(zip(lo, hi))
     ]

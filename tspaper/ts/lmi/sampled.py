@@ -337,7 +337,7 @@ def proven_sampled_certificate(
         # (which only shrinks with the level), lies in the box.
         half = np.sqrt(np.diag(X))
         unit = rem.excursion / np.sqrt(level)
-        fit = float(np.min((np.asarray(box, float) / (half + unit)) ** 2))
+        fit = float(np.min((np.asarray(box, float) / (half + unit)) ** 2)) * (1 - 1e-9)
         if fit < level:
             rem = bound(fit)
     contraction = float(np.exp(-alpha * period) - rem.rho)
@@ -514,7 +514,7 @@ def one_step_residual(
     channels: ArrayLike | None = None,
     weight: ArrayLike | None = None,
 ) -> float:
-    """min over |δ| <= 1 of ‖S (x(T) − nominal − Σ_k δ_k c_k)‖, x(T) of x' = f(x, u).
+    """Min over |δ| <= 1 of ‖S (x(T) − nominal − Σ_k δ_k c_k)‖, x(T) of x' = f(x, u).
 
     ``x(T)`` is integrated with scipy (rtol 1e-12); ``channels`` (q, n) are
     the directions T·H_k (W_k x0) the model's uncertainty allows; S is
