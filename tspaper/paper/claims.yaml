@@ -156,7 +156,7 @@
   cell: cell-friction-bound
   kind: claim
   published: LMI certificate covers the disturbed arm
-  why: the certified regulator's ultimate bound with Stribeck friction lies outside its guaranteed set
+  why: the largest-set regulator (gravity-as-premises form, proven in continuous time on its ellipsoid under the torque limits; the 1 kHz sampled loop only checked in simulation) has an ultimate bound with Stribeck friction outside its guaranteed set; no proven bound with dry friction exists
   if_false: not reproducible
 - id: fig2
   item: Fig. 2, Cartesian path
