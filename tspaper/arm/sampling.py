@@ -57,14 +57,21 @@ def _lipschitz(params, box: tuple, set_point: tuple, pieces: tuple) -> PlantLips
         hi = [edges[c][i + 1] for c, i in enumerate(idx)]
         ga, gb = _entry_gradients(params, lo, hi, xs)
         DA, DB = np.maximum(DA, ga), np.maximum(DB, gb)
-    # ‖A(x) − A(x')‖ <= ‖Σ_c D_c |Δ_c|‖ <= sqrt(Σ_c ‖D_c‖²) ‖Δ‖ (rows 1–2 are constant).
+    # ‖A(x) − A(x')‖ <= ‖Σ_c D_c |Δ_c|‖ <= Σ_c ‖D_c‖ |Δ_c| <= sqrt(Σ_c ‖D_c‖²) ‖Δ‖
+    # (rows 1–2 are constant; ‖·‖₂ is monotone on non-negative matrices).
     lA = float(np.sqrt(sum(np.linalg.norm(DA[..., c], 2) ** 2 for c in range(4))))
     lB = float(np.sqrt(sum(np.linalg.norm(DB[..., c], 2) ** 2 for c in range(4))))
     how = (
         f"interval enclosures of dA/dx, dB/dx (mpmath, outward rounding) on "
         f"{int(np.prod(pieces))} sub-boxes"
     )
-    return PlantLipschitz(lA, lB, how)
+    return PlantLipschitz(
+        lA,
+        lB,
+        how,
+        tuple(float(np.linalg.norm(DA[..., c], 2)) for c in range(4)),
+        tuple(float(np.linalg.norm(DB[..., c], 2)) for c in range(4)),
+    )
 
 
 def matrix_lipschitz(
@@ -115,6 +122,7 @@ def sampled_proof(
             getattr(design, "params", PAPER_PARAMS), pdc.region, design.set_point
         ),
         uncertainty=pdc.uncertainty,
+        input_bound=float(np.linalg.norm(design.torque_limit - np.abs(design.offset))),
         relaxation=pdc.relaxation,
         multiplier=pdc.multiplier,
     )

@@ -66,15 +66,32 @@ class PlantLipschitz:
     lipschitz_A, lipschitz_B : float
     how : str
         How they were proven (shown in reports).
+    coordinates_A, coordinates_B : tuple of float, optional
+        Per-coordinate constants L_c: ‖A(x) − A(x')‖ <= Σ_c L_c |x_c − x'_c|.
     """
 
     lipschitz_A: float
     lipschitz_B: float
     how: str = ""
+    coordinates_A: tuple | None = None
+    coordinates_B: tuple | None = None
 
     def __post_init__(self) -> None:
         if not (self.lipschitz_A >= 0 and self.lipschitz_B >= 0):
             raise ValueError("Lipschitz constants must be non-negative")
+
+    def groups(self, which: str, rows_I, rows_O) -> tuple[float, float]:
+        """(L_I, L_O) with ‖M(x) − M(x')‖ <= L_I ‖Δx_I‖ + L_O ‖Δx_O‖ (M = A or B).
+
+        From the per-coordinate constants, Σ_c L_c |Δ_c| <= ‖L_I‖ ‖Δ_I‖ +
+        ‖L_O‖ ‖Δ_O‖ (Cauchy–Schwarz); without them both are the overall one.
+        """
+        per = self.coordinates_A if which == "A" else self.coordinates_B
+        if per is None:
+            lip = self.lipschitz_A if which == "A" else self.lipschitz_B
+            return float(lip), float(lip)
+        per = np.asarray(per, float)
+        return float(np.linalg.norm(per[rows_I])), float(np.linalg.norm(per[rows_O]))
 
 
 @dataclass(frozen=True)
@@ -131,6 +148,7 @@ def remainder_bound(
     box: ArrayLike,
     lipschitz: PlantLipschitz,
     uncertainty=None,
+    input_bound: float | None = None,
 ) -> RemainderBound:
     """Bound the true one-step map minus the vertex ZOH model (see the module docstring).
 
@@ -152,6 +170,8 @@ def remainder_bound(
     lipschitz : PlantLipschitz
     uncertainty : NormBounded, optional
         ΔA = H diag(δ) W.
+    input_bound : float, optional
+        A bound on ‖u‖ on the set (e.g. from the LMI torque bound).
 
     Returns
     -------
@@ -174,8 +194,10 @@ def remainder_bound(
     At, Bt, Ft = S @ A @ Si, S @ B, F @ Si
     if uncertainty is not None:
         E = np.einsum("ik,kj->kij", S @ uncertainty.H, uncertainty.W @ Si)
+        uncertainty_E = np.einsum("ik,kj->kij", uncertainty.H, uncertainty.W)
     else:
         E = np.zeros((0, n, n))
+        uncertainty_E = E
     deltas = np.array(list(itertools.product([-1.0, 1.0], repeat=len(E))))
     dA = np.einsum("dk,kij->dij", deltas, E) if len(E) else np.zeros((1, n, n))
     # Augmented vertices Ā_i = [[A_i, B_i], [0, 0]] on (x, u); only top rows act.
@@ -184,48 +206,87 @@ def remainder_bound(
     dAb = np.zeros((len(dA), n + m, n + m))
     dAb[:, :n, :n] = dA
     kappa = float(_norm(Ft).max())  # ‖u‖ <= κ ‖S x0‖
-    a = float(_norm(At[:, None] + dA[None]).max())  # ‖S A(x) S⁻¹‖ on R
-    b = float(_norm(Bt).max())
     abar = float(_norm(Ab[:, None] + dAb[None]).max())
-    dbar = float(_norm(dA).max())
-    cols = {"x": slice(0, n), "u": slice(n, n + m)}
-    weight = {"x": 1.0, "u": kappa}
-    # T² term: Ā*² − Σ h Ā_i² = −Σ h_i (Ā_i − Ā0)² + Ā0 ΔĀ + ΔĀ Ā0 + ΔĀ².
-    D = Ab[:, None] - Ab[None]  # (i, j)
-    blend = 0.0
-    for key, c in cols.items():
-        trip = np.einsum("ijab,ikbc->ijkac", D[..., :n, :], D[..., c])
-        second = float(_norm(trip).max())
-        cross = np.einsum("iab,dbc->idac", Ab[..., :n, :], dAb[..., c]) + np.einsum(
-            "dab,ibc->idac", dAb[..., :n, :], Ab[..., c]
-        )
-        second += float(_norm(cross).max())
-        if len(E):
-            Eb = np.zeros((len(E), n + m, n + m))
-            Eb[:, :n, :n] = E
-            second += float(
-                sum(
-                    np.linalg.norm(Eb[k, :n] @ Eb[l][:, c], 2)
-                    for k in range(len(E))
-                    for l in range(len(E))
-                )
+    # Closed-loop directions C_l = [I; −F_l]: the model acts on (x0, u) = C(h) x0.
+    C = np.zeros((r, n + m, n))
+    C[:, :n, :] = np.eye(n)
+    C[:, n:, :] = -Ft
+    D = Ab[:, None] - Ab[None]  # Ā_i − Ā_j, (i, j)
+    # T² term: (Ā*² − Σ h Ā_i²) C = (−Σ h_i (Ā_i − Ā0)² + Ā0ΔĀ + ΔĀĀ0 + ΔĀ²) C.
+    DC = np.einsum("ikab,lbc->iklac", D, C)  # (Ā_i − Ā_k) C_l
+    second = 0.0
+    for i in range(r):
+        trip = np.einsum("jab,klbc->jklac", D[i, :, :n, :], DC[i])
+        second = max(second, float(_norm(trip).max()))
+    AC = np.einsum("iab,lbc->ilac", Ab, C)  # Ā_i C_l (top rows: closed loops)
+    cross = np.einsum("iab,dbc->idac", Ab[:, :n, :n], dA)[:, :, None] + np.einsum(
+        "dab,ilbc->dilac", dA, AC[:, :, :n, :]
+    ).transpose(1, 0, 2, 3, 4)
+    second_total = second + float(_norm(cross).max())
+    second_total += float(
+        sum(np.linalg.norm(E[k] @ E[q], 2) for k in range(len(E)) for q in range(len(E)))
+    )
+    # Tail k >= 3, telescoping Ā*^k − Ā_i^k = Σ_p Ā*^p (Ā* − Ā_i) Ā_i^{k−1−p}:
+    # the last factor's ‖(Ā* − Ā_i) C_l‖ <= s_c, the others ‖Ā_i^q C_l‖ <= ā^{q−1} c̄.
+    top = D[..., :n, :]
+    s_c = float(
+        _norm(
+            np.einsum("ijab,lbc->ijlac", top, C)[:, :, :, None]
+            + np.einsum("dab,lbc->dlac", dAb[:, :n, :], C)[None, None].transpose(
+                0, 1, 3, 2, 4, 5
             )
-        # Tail k >= 3: ‖(Ā*^k − Ā_i^k) P_c‖ <= k ā^{k−1} ‖Ā* − Ā_i‖.
-        spread = float(_norm(D).max()) + dbar
-        tail = T * spread * (np.expm1(abar * T) - abar * T) if abar else 0.0
-        # The whole difference at once: ‖∫ e^{Ā*(T−s)} Y e^{Ā_i s} − Y ds‖.
-        whole = T * np.expm1(abar * T) * spread
-        blend += weight[key] * min(T**2 / 2 * second + tail, whole)
-    # Drift within the sample (Grönwall), relative to ‖S x0‖ at radius sqrt(c).
+        ).max()
+    )
+    cbar = float(_norm(AC[:, :, :n, :]).max())
+    spread = float(_norm(D).max()) + float(_norm(dA).max())
+    x = abar * T
+    e3 = np.expm1(x) - x - x**2 / 2  # Σ_{k>=3} x^k / k!
+    if abar > 0:
+        tail = s_c * e3 / abar + spread * cbar * (
+            T / abar * (np.expm1(x) - x) - e3 / abar**2
+        )
+    else:
+        tail = 0.0
+    blend = T**2 / 2 * second_total + tail
+    # Drift within the sample: rows that integrate (ẋ_c = a_cᵀ x exactly) move
+    # slowly, the others by the closed-loop rate; a Metzler comparison system
+    # ŷ' = G ŷ + w bounds (‖Δx_I‖, ‖Δx_O‖) per unit ‖S x0‖.
+    lin = np.all(np.abs(A - A[:1]).max(axis=0) == 0, axis=1) & np.all(B == 0, axis=(0, 2))
+    if uncertainty is not None:
+        lin &= np.all(uncertainty.H == 0, axis=1)
+    I_, O_ = np.nonzero(lin)[0], np.nonzero(~lin)[0]
     R = float(np.sqrt(level))
     nS, nSi = float(np.linalg.norm(S, 2)), float(np.linalg.norm(Si, 2))
-    lA = lipschitz.lipschitz_A * nS * nSi**2
-    lB = lipschitz.lipschitz_B * nS * nSi
-    w = a + b * kappa  # ‖ẋ‖ <= w ‖S x0‖ at the sample
-    phi = np.expm1(a * T) / a if a else T
-    psi = (np.expm1(a * T) - a * T) / a**2 if a else T**2 / 2
-    drift = float(np.exp(a * T) * psi * w * (lA * R * (1 + phi * w) + lB * kappa * R))
-    excursion = nSi * phi * w * R * np.ones(n)
+    xbar = nSi * R
+    ubar = kappa * R if input_bound is None else min(kappa * R, float(input_bound))
+    LAI, LAO = lipschitz.groups("A", I_, O_)
+    LBI, LBO = lipschitz.groups("B", I_, O_)
+    dA_o = np.einsum("dk,kij->dij", deltas, uncertainty_E) if len(E) else np.zeros((1, n, n))
+    A_full = A[:, None] + dA_o[None]
+    a_I = float(np.linalg.norm(A[0][I_], 2)) if len(I_) else 0.0
+    a_O = float(_norm(A_full[..., O_, :]).max())
+    w_I = float(np.linalg.norm(A[0][I_] @ Si, 2)) if len(I_) else 0.0
+    closed = A_full[:, None] - np.einsum("iab,lbc->ilac", B, F)[:, :, None]
+    w_O = float(_norm(closed[..., O_, :] @ Si).max())
+    lam_I = LAI * xbar + LBI * ubar
+    lam_O = LAO * xbar + LBO * ubar
+    G = np.array([[a_I, a_I], [a_O + lam_I, a_O + lam_O]])
+    from scipy.linalg import expm
+
+    aug = np.zeros((3, 3))
+    aug[:2, :2], aug[:2, 2] = G, [w_I, w_O]
+    N = 64
+    grid = np.linspace(0.0, T, N + 1)
+    yhat = np.array([expm(aug * t)[:2, 2] for t in grid])  # increasing in s
+    atil = float(_norm(At[:, None] + dA[None]).max())  # ‖S A(x) S⁻¹‖ on R
+    integrand = (LAI * yhat[1:, 0] + LAO * yhat[1:, 1]) * (
+        xbar + R * yhat[1:].sum(axis=1)
+    ) + (LBI * yhat[1:, 0] + LBO * yhat[1:, 1]) * ubar
+    weights = np.exp(atil * (T - grid[:-1])) * np.diff(grid)
+    drift = float(nS * np.sum(weights * integrand))
+    excursion = np.zeros(n)
+    excursion[I_] = R * yhat[-1, 0]
+    excursion[O_] = R * yhat[-1, 1]
     half = np.sqrt(level * np.diag(np.linalg.inv(np.asarray(lyapunov, float))))
     box = np.broadcast_to(np.asarray(box, float), (n,))
     return RemainderBound(
@@ -277,6 +338,7 @@ def proven_sampled_certificate(
     box: ArrayLike,
     lipschitz: PlantLipschitz,
     uncertainty=None,
+    input_bound: float | None = None,
     relaxation: str = "wtg",
     multiplier: str = "diagonal",
     solver: str = "CLARABEL",
@@ -301,8 +363,9 @@ def proven_sampled_certificate(
         c of the set; if the set widened by the excursion within a sample
         leaves the box, the largest level that fits is used instead
         (``remainder.radius`` squared is the level proven).
-    box, lipschitz, uncertainty
-        As in :func:`remainder_bound`.
+    box, lipschitz, uncertainty, input_bound
+        As in :func:`remainder_bound` (``input_bound`` must hold on the set:
+        the caller's LMI torque bound, with no saturation there).
     relaxation, multiplier, solver
         Of the discrete LMI audit (the relaxation must hold for the model's
         memberships).
@@ -329,6 +392,7 @@ def proven_sampled_certificate(
             box=box,
             lipschitz=lipschitz,
             uncertainty=uncertainty,
+            input_bound=input_bound,
         )
 
     rem = bound(level)
