@@ -3,36 +3,27 @@
 import numpy as np
 
 from tspaper.arm import designs, sampling
-from tspaper.ts.lmi import zoh_vertices
-from tspaper.ts.lmi.sampled import one_step_residual
 
 
 def test_arm_remainder_bound_holds_against_the_true_one_step_map():
-    """‖S(x(T) − model)‖ <= ρ‖S x0‖ at 40 states of the set, at 1 kHz, for the best δ."""
-    d = designs.largest_set_design()
-    proof = sampling.sampled_proof(d, alpha=0.0)
-    rem = proof.remainder
-    pdc = d.pdc
-    T = d.sample_period
-    Phi, Gam = zoh_vertices(pdc.A, pdc.B, T)
-    P = pdc.lyapunov
-    w, V = np.linalg.eigh(P)
-    S = (V * np.sqrt(w)) @ V.T
-    f = sampling.error_dynamics(d)
-    rng = np.random.default_rng(1)
-    dirs = rng.normal(size=(40, 4))
-    scale = rem.radius * rng.uniform(0.2, 1.0, 40)
-    x0s = dirs * (scale / np.sqrt(np.einsum("ni,ij,nj->n", dirs, P, dirs)))[:, None]
-    unc = pdc.uncertainty
-    for x0 in x0s:
-        h = pdc.model.memberships(x0)
-        u = -pdc.gain(x0) @ x0
-        nominal = np.einsum("i,imn,n->m", h, Phi, x0) + np.einsum(
-            "i,imn,n->m", h, Gam, u
-        )
-        channels = T * unc.H.T * (unc.W @ x0)[:, None]
-        res = one_step_residual(f, x0, u, T, nominal, channels, weight=S)
-        assert res <= rem.rho * np.linalg.norm(S @ x0)
+    """‖S(x(T) − model)‖ <= ρ‖S x0‖ at 60 states of the set, at 1 kHz, for the best δ."""
+    ratios = sampling.remainder_ratios(designs.largest_set_design(), n=60)
+    assert np.all(ratios <= 1.0)
+
+
+def test_arm_remainder_bound_holds_at_the_proven_period():
+    """The same at PROVEN_PERIOD, for the chosen design."""
+    ratios = sampling.remainder_ratios(
+        designs.certified_design(), sampling.PROVEN_PERIOD, n=30, seed=3
+    )
+    assert np.all(ratios <= 1.0)
+
+
+def test_arm_is_proven_at_the_proven_period():
+    """At PROVEN_PERIOD both regulators decay at half their continuous-time rate."""
+    for d in (designs.largest_set_design(), designs.certified_design()):
+        proof = sampling.sampled_proof(d, sampling.PROVEN_PERIOD, d.pdc.alpha / 2)
+        assert proof.proven, proof.reason
 
 
 def test_arm_lipschitz_constants_bound_finite_differences():

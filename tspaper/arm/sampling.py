@@ -26,7 +26,18 @@ from ..ts.region import Region
 from . import dynamics
 from .params import PAPER_PARAMS
 
-__all__ = ["matrix_lipschitz", "sampled_proof", "proven_period", "error_dynamics"]
+__all__ = [
+    "matrix_lipschitz",
+    "sampled_proof",
+    "proven_period",
+    "error_dynamics",
+    "remainder_ratios",
+    "PROVEN_PERIOD",
+]
+
+#: A sampling period (s) at which the regulators' sampled loops are proven
+#: (:func:`proven_period` finds the largest one; the chapter checks this one).
+PROVEN_PERIOD = 5e-6
 
 #: Sub-boxes per axis (e1, e2, ė1, ė2) of the interval enclosures.
 PIECES = (4, 8, 2, 2)
@@ -156,3 +167,52 @@ def error_dynamics(design, params=PAPER_PARAMS):
         return dynamics.forward_dynamics(xs + e, offset + v, params)
 
     return f
+
+
+def remainder_ratios(
+    design, period: float | None = None, n: int = 40, seed: int = 1
+) -> np.ndarray:
+    """Return the true remainder over its proven bound at ``n`` states of the set.
+
+    At each state x0 (random directions, random radii up to the proven
+    level), the arm's one-step map (scipy, rtol 1e-12) minus the vertex ZOH
+    model with the δ0 that covers A(x0) (the one the proof uses, not a
+    fitted one), in the norm of V, divided by ρ ‖P^{1/2} x0‖.
+    """
+    from ..ts.lmi import zoh_vertices
+    from ..ts.lmi.sampled import one_step_residual
+
+    pdc = design.pdc
+    T = design.sample_period if period is None else float(period)
+    rem = sampled_proof(design, T, 0.0).remainder
+    Phi, Gam = zoh_vertices(pdc.A, pdc.B, T)
+    P = pdc.lyapunov
+    w, V = np.linalg.eigh(P)
+    S = (V * np.sqrt(w)) @ V.T
+    f = error_dynamics(design)
+    rng = np.random.default_rng(seed)
+    dirs = rng.normal(size=(n, 4))
+    scale = rem.radius * rng.uniform(0.2, 1.0, n)
+    x0s = dirs * (scale / np.sqrt(np.einsum("ni,ij,nj->n", dirs, P, dirs)))[:, None]
+    unc = pdc.uncertainty
+    out = []
+    for x0 in x0s:
+        h = pdc.model.memberships(x0)
+        u = -pdc.gain(x0) @ x0
+        nominal = np.einsum("i,imn,n->m", h, Phi, x0) + np.einsum(
+            "i,imn,n->m", h, Gam, u
+        )
+        # δ0 of the model at x0: A(x0) − Σ h_i A_i = H diag(δ0) W (coverage).
+        A_true, _ = pdc.model.exact(x0)
+        basis = np.einsum("ik,kj->kij", unc.H, unc.W).reshape(unc.channels, -1)
+        dA = (A_true - np.einsum("i,imn->mn", h, pdc.A)).ravel()
+        delta0 = np.linalg.lstsq(basis.T, dA, rcond=None)[0]
+        if (
+            np.abs(basis.T @ delta0 - dA).max() > 1e-9
+            or np.abs(delta0).max() > 1 + 1e-9
+        ):
+            raise AssertionError("the uncertainty does not cover A(x0) at this state")
+        nominal = nominal + T * unc.matrix(delta0) @ x0
+        res = one_step_residual(f, x0, u, T, nominal, weight=S)
+        out.append(res / (rem.rho * np.linalg.norm(S @ x0)))
+    return np.array(out)

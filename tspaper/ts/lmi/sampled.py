@@ -224,7 +224,9 @@ def remainder_bound(
     ).transpose(1, 0, 2, 3, 4)
     second_total = second + float(_norm(cross).max())
     second_total += float(
-        sum(np.linalg.norm(E[k] @ E[q], 2) for k in range(len(E)) for q in range(len(E)))
+        sum(
+            np.linalg.norm(E[k] @ E[q], 2) for k in range(len(E)) for q in range(len(E))
+        )
     )
     # Tail k >= 3, telescoping Ā*^k − Ā_i^k = Σ_p Ā*^p (Ā* − Ā_i) Ā_i^{k−1−p}:
     # the last factor's ‖(Ā* − Ā_i) C_l‖ <= s_c, the others ‖Ā_i^q C_l‖ <= ā^{q−1} c̄.
@@ -251,7 +253,9 @@ def remainder_bound(
     # Drift within the sample: rows that integrate (ẋ_c = a_cᵀ x exactly) move
     # slowly, the others by the closed-loop rate; a Metzler comparison system
     # ŷ' = G ŷ + w bounds (‖Δx_I‖, ‖Δx_O‖) per unit ‖S x0‖.
-    lin = np.all(np.abs(A - A[:1]).max(axis=0) == 0, axis=1) & np.all(B == 0, axis=(0, 2))
+    lin = np.all(np.abs(A - A[:1]).max(axis=0) == 0, axis=1) & np.all(
+        B == 0, axis=(0, 2)
+    )
     if uncertainty is not None:
         lin &= np.all(uncertainty.H == 0, axis=1)
     I_, O_ = np.nonzero(lin)[0], np.nonzero(~lin)[0]
@@ -261,7 +265,11 @@ def remainder_bound(
     ubar = kappa * R if input_bound is None else min(kappa * R, float(input_bound))
     LAI, LAO = lipschitz.groups("A", I_, O_)
     LBI, LBO = lipschitz.groups("B", I_, O_)
-    dA_o = np.einsum("dk,kij->dij", deltas, uncertainty_E) if len(E) else np.zeros((1, n, n))
+    dA_o = (
+        np.einsum("dk,kij->dij", deltas, uncertainty_E)
+        if len(E)
+        else np.zeros((1, n, n))
+    )
     A_full = A[:, None] + dA_o[None]
     a_I = float(np.linalg.norm(A[0][I_], 2)) if len(I_) else 0.0
     a_O = float(_norm(A_full[..., O_, :]).max())
@@ -596,5 +604,8 @@ def one_step_residual(
     if channels is None or len(channels) == 0:
         return float(np.linalg.norm(S @ res))
     C = S @ np.asarray(channels, float).T
-    fit = lsq_linear(C, S @ res, bounds=(-1.0, 1.0))
+    scale = max(float(np.abs(C).max()), float(np.abs(S @ res).max()), 1e-300)
+    fit = lsq_linear(
+        C / scale, S @ res / scale, bounds=(-1.0, 1.0), tol=1e-14, method="bvls"
+    )
     return float(np.linalg.norm(S @ res - C @ fit.x))
