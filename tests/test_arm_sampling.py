@@ -52,3 +52,15 @@ def test_arm_at_one_kilohertz_is_not_proven():
     """The proven remainder at 1 kHz exceeds the per-sample decay margin: refused."""
     proof = sampling.sampled_proof(designs.largest_set_design())
     assert not proof.proven
+
+
+def test_set_point_on_the_path_carries_the_same_proof():
+    """The set point at the path's start: refused at 1 kHz, proven at PROVEN_PERIOD."""
+    from tspaper.arm import trajectory
+    from tspaper.arm.params import PAPER_PARAMS
+
+    q = trajectory.DEFAULT_PATH.reference(np.array([0.0]), PAPER_PARAMS).q[0]
+    d = designs.set_point_design(PAPER_PARAMS, q)
+    assert not sampling.sampled_proof(d, alpha=0.0).proven
+    proof = sampling.sampled_proof(d, sampling.PROVEN_PERIOD, d.pdc.alpha / 2)
+    assert proof.proven, proof.reason
