@@ -306,3 +306,22 @@ def test_rest_box_corners_lie_on_the_ellipsoid(regulator):
 def test_fastest_mode_over_all_pairs_is_at_least_the_diagonal_one(regulator):
     modes = designs.fastest_modes(regulator)
     assert modes["all pairs"] >= modes["diagonal pairs"] > 0
+
+
+def test_descriptor_pole_disk_holds_for_frozen_blends():
+    """With the disk, E(v)⁻¹(A(h) − B(h)F(h, v)) has its poles in it at 300 random h, v."""
+    d = designs.descriptor_design(P, designs.CHOSEN_ALPHA, disk=designs.POLE_DISK)
+    m = d.model
+    rng = np.random.default_rng(4)
+    c, rho = designs.POLE_DISK
+    worst = 0.0
+    for _ in range(300):
+        h = rng.dirichlet(np.ones(len(m.A)))
+        v = rng.dirichlet(np.ones(len(m.E)))
+        E = np.einsum("k,kab->ab", v, m.E)
+        A = np.einsum("i,iab->ab", h, m.A)
+        B = np.einsum("i,iab->ab", h, m.B)
+        F = np.einsum("j,k,jkab->ab", h, v, d.F)
+        lam = np.linalg.eigvals(np.linalg.solve(E, A - B @ F))
+        worst = max(worst, float(np.abs(lam - c).max()))
+    assert worst < rho

@@ -9,7 +9,7 @@ are in :mod:`tspaper.arm.models`.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
@@ -45,6 +45,9 @@ __all__ = [
     "choose_design",
     "fastest_modes",
     "settle_runs",
+    "DescriptorRegulator",
+    "descriptor_choice",
+    "form_comparison",
     "set_point_design",
     "regulator_problem",
     "legacy_design",
@@ -664,11 +667,13 @@ def descriptor_design(
     params=PAPER_PARAMS,
     alpha: float = REGULATOR_ALPHA,
     region: Region = REGULATOR_REGION,
+    disk=None,
 ):
     """Design the descriptor regulator: decay rate, torque bound, largest ellipsoid.
 
-    No pole-region constraint: the descriptor LMIs of
-    :mod:`tspaper.ts.lmi.descriptor` do not have one yet.
+    With ``disk`` = (c, ρ) (e.g. :data:`POLE_DISK`), the poles of every frozen
+    nominal closed loop lie in that disk
+    (:func:`tspaper.ts.lmi.design_descriptor_pdc`).
     """
     from ..ts.lmi import design_descriptor_pdc
     from .models import descriptor_model
@@ -679,6 +684,7 @@ def descriptor_design(
         input_bound=torque_limits(params),
         inside=region.box[:, 1],
         shape=REGULATOR_SHAPE,
+        disk=disk,
     )
 
 
@@ -971,3 +977,105 @@ def settle_runs(
             0.0 if len(out) == 0 else float(r.t[min(out[-1] + 1, len(r.t) - 1)])
         )
     return runs, np.array(settle)
+
+
+@dataclass(frozen=True)
+class DescriptorRegulator:
+    """A descriptor-form regulator to the origin, with the fields the regulator tools read.
+
+    Attributes
+    ----------
+    pdc : tspaper.ts.lmi.DescriptorDesign
+    torque_limit : ndarray (2,)
+    sample_period : float
+    """
+
+    pdc: object
+    torque_limit: NDArray
+    sample_period: float = SAMPLE_PERIOD
+    ellipsoid_level: float = 1.0
+    set_point: NDArray = field(default_factory=lambda: np.zeros(4))
+    offset: NDArray = field(default_factory=lambda: np.zeros(2))
+
+    X = property(lambda self: self.pdc.X1, doc="LMI variable X1; V = eᵀ X1⁻¹ e.")
+    F = property(lambda self: self.pdc.F, doc="Gains F_jk, shape (r, s, 2, 4).")
+    alpha = property(lambda self: self.pdc.alpha, doc="Certified decay rate (1/s).")
+
+    def gain(self, e: ArrayLike) -> NDArray:
+        """Blended gain Σ_j Σ_k h_j v_k F_jk at the error e."""
+        return self.pdc.gain(e)
+
+
+def descriptor_choice(
+    params=PAPER_PARAMS,
+    tolerance: float = SETTLE_TOLERANCE,
+    settle_time: float = SETTLE_TIME,
+    alphas: tuple = CHOICE_ALPHAS,
+) -> DescriptorRegulator | None:
+    """Design the descriptor form with the pole disk at the smallest rate meeting the criteria.
+
+    The rest box shrinks as the rate grows, so the smallest rate that meets
+    :func:`guaranteed_settle_time` <= ``settle_time`` has the largest box.
+    """
+    from ..ts.lmi import InfeasibleLMI, LMINumericalError
+
+    limit = torque_limits(params)
+    for a in sorted(alphas):
+        try:
+            pdc = descriptor_design(params, a, disk=POLE_DISK)
+        except (InfeasibleLMI, LMINumericalError):
+            continue
+        d = DescriptorRegulator(pdc, limit)
+        if guaranteed_settle_time(d, tolerance) <= settle_time:
+            return d
+    return None
+
+
+def form_comparison(params=PAPER_PARAMS):
+    """Compare the two forms, each at its design point for the stated criteria.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Per form: decay rate, rest box, projections, guaranteed and simulated
+        (1 kHz, saturated, from the rest-box corners) settle times, peak
+        torques, gain norm, fastest vertex mode, and what is known of the
+        sampled loop.
+    """
+    import pandas as pd
+
+    from ..ts.lmi import descriptor_vertex_loops
+    from .sampling import PROVEN_PERIOD
+
+    rows = {}
+    forms = {
+        "gravity as premises (certified_design)": certified_design(params),
+        "descriptor, pole disk": descriptor_choice(params),
+    }
+    for name, d in forms.items():
+        if d is None:
+            rows[name] = {"decay rate (1/s)": float("nan")}
+            continue
+        g = rest_guarantee(d)
+        runs, settle = settle_runs(d, params=params)
+        peak = np.max([np.abs(r.u).max(axis=0) for r in runs], axis=0)
+        if isinstance(d, RegulatorDesign):
+            fastest = fastest_modes(d)["diagonal pairs"]
+            sampled = f"proven at {1e-3 / PROVEN_PERIOD:g} kHz; 1 kHz checked"
+        else:
+            fastest = descriptor_vertex_loops(d.pdc)[0]
+            sampled = "1 kHz checked in simulation; no proof"
+        rows[name] = {
+            "decay rate (1/s)": d.alpha,
+            "rest box (rad)": g.rest_box,
+            "|q1| projection (rad)": g.projections[0],
+            "|q2| projection (rad)": g.projections[1],
+            "guaranteed settle (s)": guaranteed_settle_time(d),
+            "simulated settle (s)": float(settle.max()),
+            "peak |tau1| (N m)": peak[0],
+            "peak |tau2| (N m)": peak[1],
+            "gain norm (N m/rad)": d.pdc.gain_norm,
+            "fastest vertex mode (1/s)": fastest,
+            "sampled loop": sampled,
+        }
+    return pd.DataFrame(rows).T

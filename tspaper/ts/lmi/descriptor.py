@@ -114,11 +114,21 @@ class DescriptorDesign:
 
 
 def _blocks(
-    model, V, ops, alpha, relaxation, input_bound, inside, contains=None, mu2=None
+    model,
+    V,
+    ops,
+    alpha,
+    relaxation,
+    input_bound,
+    inside,
+    contains=None,
+    mu2=None,
+    disk=None,
 ):
     """Every block that must be ≺ 0 (strict) or ⪯ 0 (bounds).
 
     With ``mu2`` (a variable), the input bound is |u_a| <= sqrt(mu2)·input_bound[a].
+    With ``disk`` = (c, ρ), the pole-disk blocks of :func:`disk_blocks`.
     """
     A, B, E = model.A, model.B, model.E
     r, n, m = B.shape
@@ -160,6 +170,30 @@ def _blocks(
                     bounds[f"input {a + 1} rule {j + 1},{k + 1}"] = -ops.bmat(
                         [[X1, row.T], [row, corner]]
                     )
+    if disk is not None:
+        c, rho = disk
+        for k in range(len(E)):
+            for q in range(k, len(E)):
+
+                def D(i, j, k=k, q=q):
+                    # Z_kq + Z_qk of Σ_k Σ_q v_k v_q Z_kq, divided by ρ, with
+                    # Z_kq = [[−ρ E_k X1 E_qᵀ, G_ijk − c E_k X1], [·, −ρ X1]].
+                    w = 0.5 if k == q else 1.0
+                    EXE = E[k] @ X1 @ E[q].T
+                    top = -w * (EXE + EXE.T)
+                    off = (
+                        A[i] @ X1
+                        - B[i] @ M[j][k]
+                        - c * (E[k] @ X1)
+                        + A[i] @ X1
+                        - B[i] @ M[j][q]
+                        - c * (E[q] @ X1)
+                    ) * (w / rho)
+                    return ops.bmat([[top, off], [off.T, (-2.0 * w) * X1]])
+
+                strict.update(
+                    relax_family(D, r, relaxation, ops, f"disk E{k + 1}E{q + 1}")
+                )
     if inside is not None:
         for a, lim in enumerate(inside):
             bounds[f"inside x{a + 1}"] = X1[a : a + 1, a : a + 1] - lim**2 * np.ones(
@@ -183,6 +217,7 @@ def design_descriptor_pdc(
     shape: Sequence[float] | None = None,
     margin: float = 1e-5,
     least_scale_from: ArrayLike | None = None,
+    disk: tuple[float, float] | None = None,
     solver: str = "CLARABEL",
 ) -> DescriptorDesign:
     """Solve the descriptor PDC LMIs (module docstring) and re-check them in numpy.
@@ -205,6 +240,14 @@ def design_descriptor_pdc(
         Instead of the largest ellipsoid, the least scale s of
         ``input_bound`` (|u_a| <= s·input_bound[a]) on an ellipsoid that
         contains these states; the design's ``scale`` is s.
+    disk : (float, float), optional
+        (c, ρ): the poles of every frozen nominal closed loop
+        E(v)⁻¹ (A(h) − B(h) F(h, v)) in the disk |λ − c| < ρ. The block
+        [[−ρ E X1 Eᵀ, (G − cE) X1], [·, −ρ X1]] ≺ 0, G = A − B F (Chilali &
+        Gahinet 1996, after the congruence diag(E⁻¹, I)), is quadratic in
+        the E-memberships v and linear in X1: one block per pair k <= q of
+        E-rules (v_k v_q >= 0), each relaxed over the A-rules as the decay
+        blocks. The uncertainty is not included.
 
     Raises
     ------
@@ -245,6 +288,7 @@ def design_descriptor_pdc(
         inside,
         least_scale_from,
         mu2,
+        disk,
     )
     cons = [
         ops.expr((b + b.T) / 2) << -margin * np.eye(b.shape[0]) for b in strict.values()
@@ -294,6 +338,7 @@ def design_descriptor_pdc(
         inside,
         least_scale_from,
         mu2v,
+        disk,
     )
     lam = {
         k: float(np.linalg.eigvalsh((b + b.T) / 2).max()) for k, b in nstrict.items()
