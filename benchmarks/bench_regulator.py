@@ -84,10 +84,12 @@ def main(repeat=3):
     from tspaper.arm import sampling
 
     sampling._lipschitz.cache_clear()
-    for T in (d.sample_period, 1e-7):
-        t, c, proof = timed(lambda: sampling.sampled_proof(d, T, 0.0), 1)
+    for T in (d.sample_period, sampling.PROVEN_PERIOD):
+        a = 0.0 if T == d.sample_period else d.pdc.alpha / 2
+        t, c, proof = timed(lambda: sampling.sampled_proof(d, T, a), 1)
         print(
-            f"  rigorous sampled check at T = {T:g} s (Lipschitz proof included): "
+            f"  rigorous sampled check at T = {T:g} s, alpha = {a:g} (Lipschitz "
+            f"proof included): "
             f"{t:6.2f} s wall, {c:6.2f} s CPU (target <= 5 s); remainder "
             f"{proof.remainder.rho:.3g}, needed contraction {proof.contraction:.9f}: "
             f"{proof.reason}"
