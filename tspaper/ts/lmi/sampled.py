@@ -422,6 +422,24 @@ def proven_sampled_certificate(
             period, alpha, rem, contraction, np.nan, False, "remainder too large"
         )
     Phi, Gam = zoh_vertices(A, B, period)
+    # Necessary: the LMI bounds ‖S (Φ_i − Γ_i F_i) S⁻¹‖, hence the spectral
+    # radius, of every vertex loop by the contraction.
+    Fa = np.asarray(F, float)
+    radius = max(
+        float(np.abs(np.linalg.eigvals(Phi[i] - Gam[i] @ Fa[i])).max())
+        for i in range(len(Phi))
+    )
+    if radius >= contraction:
+        return SampledProof(
+            period,
+            alpha,
+            rem,
+            contraction,
+            np.nan,
+            False,
+            f"a vertex loop's spectral radius {radius:.6f} exceeds the needed "
+            f"contraction",
+        )
     unc = uncertainty
     if unc is not None:
         unc = NormBounded(unc.H, period * unc.W, unc.labels)
