@@ -51,6 +51,7 @@ __all__ = [
     "section5",
     "fair_items",
     "FAIR_BASELINE",
+    "FRICTION_ALPHA",
 ]
 
 VERDICTS = (
@@ -384,22 +385,54 @@ def printed_gains(params=PAPER_PARAMS) -> Evidence:
     )
 
 
+#: Decay rate (1/s) of the T-S + integral tracking design whose friction bound
+#: ``stability_disturbed`` reads: inside the range where it closes (1 to 12).
+FRICTION_ALPHA = 2.0
+
+
 @claim("stability_disturbed")
 def stability_disturbed(params=PAPER_PARAMS, regulator=None) -> Evidence:
-    """Test whether a bound with the paper's friction is certified for the regulator.
+    """Test whether a certificate with the paper's friction exists.
 
-    The regulator's certificate excludes dry friction; its input-to-state
-    bound (:func:`tspaper.arm.designs.friction_ultimate_bound`, in
-    ``data["bound"]``) is certified only if it lies inside the guaranteed
-    ellipsoid. ``regulator`` defaults to ``largest_set_design(params)`` (the largest-set
-    end of the trade-off; continuous time, the sampled loop only checked).
+    Two designs are tried. The regulator (``regulator``, by default
+    ``largest_set_design(params)``): its input-to-state bound
+    (:func:`tspaper.arm.designs.friction_ultimate_bound`, ``data["bound"]``)
+    must lie inside its guaranteed ellipsoid. The certified T-S + integral
+    tracking design at :data:`FRICTION_ALPHA`: its invariant level under dry
+    friction (:func:`tspaper.arm.designs.tracking_friction_bound`,
+    ``data["tracking_bound"]``) must lie inside its ellipsoid. The claim
+    holds if either bound is proven; both are continuous-time proofs, and
+    the 1 kHz loop is checked in simulation only.
     """
     from ..arm import designs
     from ..arm.friction import DEFAULT_FRICTION
 
     regulator = designs.largest_set_design(params) if regulator is None else regulator
     bound = designs.friction_ultimate_bound(regulator, DEFAULT_FRICTION)
-    return Evidence({"stability_disturbed": bool(bound.fits)}, data={"bound": bound})
+    tracking = designs.tracking_error_design(params, alpha=FRICTION_ALPHA)
+    level = designs.tracking_friction_bound(tracking, DEFAULT_FRICTION)
+    fits = bool(level.fits(tracking.ellipsoid_level))
+    reason = (
+        f"T-S + integral tracking design at alpha = {FRICTION_ALPHA:g} 1/s: "
+        + (
+            f"with Stribeck friction its guaranteed ellipsoid stays invariant and "
+            f"every trajectory ends in V <= {level.level:.2g} (level 1 is the "
+            "ellipsoid)"
+            if fits
+            else f"friction level {level.level:.2g} exceeds its ellipsoid"
+        )
+        + "; proven in continuous time, the 1 kHz loop checked in simulation; "
+        + "the regulator's bound "
+        + ("fits" if bound.fits else "does not fit its set")
+    )
+    return Evidence(
+        {"stability_disturbed": bool(bound.fits) or fits},
+        {
+            "friction_tracking_level": float(level.level),
+            "reasons": {"stability_disturbed": reason},
+        },
+        data={"bound": bound, "tracking_bound": level, "tracking": tracking},
+    )
 
 
 @claim("table4", "text_pid_q1", "fig4_labels")

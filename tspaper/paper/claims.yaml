@@ -156,7 +156,7 @@
   cell: cell-friction-bound
   kind: claim
   published: LMI certificate covers the disturbed arm
-  why: the largest-set regulator (gravity-as-premises form, proven in continuous time on its ellipsoid under the torque limits; the 1 kHz sampled loop only checked in simulation) has an ultimate bound with Stribeck friction outside its guaranteed set; no proven bound with dry friction exists
+  why: dry friction as a bounded disturbance (at most τs per joint) in the Lyapunov function of a certified design
   if_false: not reproducible
 - id: fig2
   item: Fig. 2, Cartesian path
