@@ -43,3 +43,92 @@ print(json.dumps(report))
     report = json.loads(_run(code).splitlines()[-1])
     assert report["certified"] and report["simplex"]
     assert report["leaked"] == []
+
+
+def _internal_imports(path):
+    """Modules of tspaper.ts that ``path`` imports, at any depth of its code."""
+    import ast
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    module = ".".join(path.relative_to(root).with_suffix("").parts)
+    package = module if path.name == "__init__.py" else module.rsplit(".", 1)[0]
+    if path.name == "__init__.py":
+        module = package
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom):
+            base = package.split(".")
+            if node.level:
+                base = base[: len(base) - node.level + 1]
+                name = ".".join(base + ([node.module] if node.module else []))
+            else:
+                name = node.module or ""
+            if name.startswith("tspaper.ts"):
+                found.add(name)
+                for alias in node.names:
+                    sub = f"{name}.{alias.name}"
+                    if (root / Path(*sub.split("."))).with_suffix(".py").exists():
+                        found.add(sub)
+        elif isinstance(node, ast.Import):
+            found |= {a.name for a in node.names if a.name.startswith("tspaper.ts")}
+    return module, found - {module}
+
+
+def _graph():
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1] / "tspaper" / "ts"
+    graph = {}
+    for path in root.rglob("*.py"):
+        if path.name == "__init__.py":
+            continue  # a package's face only hands names on
+        module, deps = _internal_imports(path)
+        graph[module] = {d for d in deps if not d.endswith((".ts", ".lmi"))}
+    return graph
+
+
+def test_the_generic_package_has_no_import_circle():
+    # Every import, also inside functions, of every module of tspaper.ts: the
+    # graph has no cycle (depth-first search for a back edge).
+    graph = _graph()
+    state, cycles = {}, []
+
+    def visit(node, stack):
+        state[node] = "open"
+        for dep in sorted(graph.get(node, ())):
+            if state.get(dep) == "open":
+                cycles.append(stack[stack.index(dep) :] + [dep])
+            elif dep not in state:
+                visit(dep, stack + [dep])
+        state[node] = "done"
+
+    for node in sorted(graph):
+        if node not in state:
+            visit(node, [node])
+    assert not cycles, cycles
+
+
+def test_synthesis_verification_diagnostics_and_the_model_chain_are_layered():
+    # synthesis -> verify -> diagnostics -> problem, and reduction -> sector ->
+    # uncertainty: no module imports one above it.
+    graph = _graph()
+    lmi = "tspaper.ts.lmi."
+    layers = [lmi + m for m in ("synthesis", "verify", "diagnostics", "problem")]
+    chain = ["tspaper.ts." + m for m in ("reduction", "sector", "uncertainty")]
+    for order in (layers, chain):
+        for k, lower in enumerate(order):
+            above = set(order[:k])
+            assert not graph[lower] & above, (lower, graph[lower] & above)
+        assert all(order[k + 1] in graph[order[k]] for k in range(len(order) - 1))
+
+
+def test_importing_the_lmi_layer_loads_no_solver_nor_scipy_optimize():
+    # The heavy imports (cvxpy, scipy.optimize, scipy.sparse) wait for a solve:
+    # importing tspaper.ts.lmi stays well under a second.
+    code = (
+        "import sys, tspaper.ts.lmi; "
+        "print(sorted(m for m in ('cvxpy', 'scipy.optimize', 'scipy.sparse') "
+        "if m in sys.modules))"
+    )
+    assert _run(code) == "[]"

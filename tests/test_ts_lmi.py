@@ -188,7 +188,7 @@ def test_a_point_failing_the_recheck_is_not_reported_as_certified(monkeypatch):
     verify_module = importlib.import_module("tspaper.ts.lmi.verify")  # not the function
     real = verify_module.verify
     monkeypatch.setattr(
-        verify_module,
+        importlib.import_module("tspaper.ts.lmi.synthesis"),  # where it is called
         "verify",
         lambda d, margin=1e-6: dc_replace(real(d, margin), certified=False),
     )

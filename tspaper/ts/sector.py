@@ -17,7 +17,6 @@ from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.optimize import minimize
 
 from .region import OutsideRegionError, Region, vertex_bits
 from .uncertainty import NormBounded
@@ -355,6 +354,8 @@ def search_bounds(
     -------
     ndarray, shape (p, 2)
     """
+    from scipy.optimize import minimize  # ~1 s to import: only when searching
+
     box = np.asarray(box, dtype=float)
     axes = [np.linspace(lo, hi, grid) for lo, hi in box]
     pts = np.stack(np.meshgrid(*axes, indexing="ij"), -1).reshape(-1, len(box))

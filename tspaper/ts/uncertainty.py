@@ -9,13 +9,10 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-
-if TYPE_CHECKING:  # pragma: no cover
-    from .reduction import ReducedModel
 
 __all__ = [
     "NormBounded",
@@ -177,7 +174,7 @@ class Coverage:
         return int(np.argmax(bad))
 
 
-def uncertainty_residual(model: ReducedModel, x: ArrayLike) -> NDArray:
+def uncertainty_residual(model: Any, x: ArrayLike) -> NDArray:
     """Return the true ΔA(x) = A(x) − Σ h_i(x) A_i of a reduced model, shape (..., n, n)."""
     A_true, _ = model.exact(x)
     A_blend, _ = model.blend(x)
@@ -185,7 +182,7 @@ def uncertainty_residual(model: ReducedModel, x: ArrayLike) -> NDArray:
 
 
 def coverage(
-    model: ReducedModel,
+    model: Any,
     x: ArrayLike,
     *,
     test: str = "matrix",

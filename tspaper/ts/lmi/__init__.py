@@ -30,7 +30,6 @@ from .diagnostics import (
     PhaseOne,
     best_margin,
     input_singularity,
-    pairwise_feasibility,
     phase_one,
 )
 from .performance import GuaranteedCost, L2Gain
@@ -57,6 +56,7 @@ from .synthesis import (
     VerificationReport,
     design_pdc,
     max_decay_rate,
+    pairwise_feasibility,
     try_design,
 )
 from .verify import (

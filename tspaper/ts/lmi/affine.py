@@ -12,7 +12,6 @@ cvxpy parameters use :class:`tspaper.ts.lmi.blocks.CvxpyOps`.
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
 
 __all__ = ["Affine", "AffineVar", "ParamRef", "DecayRef", "AffineOps"]
 
@@ -340,6 +339,7 @@ class AffineOps:
     def expr(self, a):
         """Return the cvxpy expression of an :class:`Affine`; other values unchanged."""
         import cvxpy as cp
+        import scipy.sparse as sp  # with cvxpy, only when a problem is built
 
         if not isinstance(a, Affine):
             return a

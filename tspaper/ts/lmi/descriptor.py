@@ -215,7 +215,7 @@ def design_descriptor_pdc(
     """
     import cvxpy as cp
 
-    from .synthesis import InfeasibleLMI, LMINumericalError
+    from .problem import InfeasibleLMI, LMINumericalError
 
     E, A, B = (np.asarray(a, float) for a in (model.E, model.A, model.B))
     r, n, m = B.shape

@@ -1,14 +1,17 @@
 """Why a PDC problem fails: phase one, audits of given gains, pairwise scans.
 
 Holds :func:`phase_one` (minimise the largest block eigenvalue),
-:func:`best_margin` (audit fixed X and gains), :func:`pairwise_feasibility`
-and :func:`input_singularity`. Synthesis is in :mod:`.synthesis`.
+:func:`best_margin` (audit fixed X and gains) and :func:`input_singularity`.
+It sits below :mod:`.verify` and :mod:`.synthesis` and imports neither;
+:func:`pairwise_feasibility`, which runs designs, lives in
+:mod:`.synthesis` (still importable from here).
 """
 
 from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -16,20 +19,13 @@ from numpy.typing import ArrayLike, NDArray
 from ..uncertainty import NormBounded
 from .affine import Affine, AffineOps, AffineVar
 from .blocks import NumpyOps, Vars
-from .synthesis import (
-    MARGIN,
-    PDCProblem,
-    _check_inputs,
-    _Context,
-    constraint_blocks,
-    try_design,
-)
+from .problem import MARGIN, _check_inputs, _Context, constraint_blocks
 
 __all__ = [
     "PhaseOne",
     "phase_one",
     "best_margin",
-    "pairwise_feasibility",
+    "pairwise_feasibility",  # noqa: F822 (served by __getattr__ from synthesis)
     "input_singularity",
     "largest_eigenvalues",
 ]
@@ -107,8 +103,11 @@ def _gamma(ops, uncertainty, multiplier):
     )
 
 
-def phase_one(prob: PDCProblem, alpha: float) -> PhaseOne:
+def phase_one(prob: Any, alpha: float) -> PhaseOne:
     """Minimise t such that every strict block of ``prob`` is ⪯ t I.
+
+    ``prob`` is a :class:`~tspaper.ts.lmi.synthesis.PDCProblem` (read through
+    its attributes only, so that this module stays below synthesis).
 
     Bounds stay hard constraints; variables are boxed by ``PHASE_ONE_BOX``.
     """
@@ -243,24 +242,6 @@ def best_margin(
     return _finish(problem, ops, ctx, solver.upper(), A, B, vars_, spec)
 
 
-def pairwise_feasibility(vertices, alpha: float = 0.0, **kwargs) -> NDArray:
-    """Return the outcome of the two-rule problem for every pair of vertices.
-
-    Entry (i, j) is "certified", "infeasible" or "numerical failure" for the
-    problem on {(A_i, B_i), (A_j, B_j)} (the diagonal holds single
-    vertices). Keyword arguments go to
-    :func:`~tspaper.ts.lmi.synthesis.try_design`.
-    """
-    vertices = list(vertices)
-    r = len(vertices)
-    out = np.empty((r, r), dtype=object)
-    for i in range(r):
-        for j in range(i, r):
-            subset = [vertices[i]] if i == j else [vertices[i], vertices[j]]
-            out[i, j] = out[j, i] = try_design(subset, alpha, **kwargs).status
-    return out
-
-
 def input_singularity(
     B: ArrayLike, samples: int = 20000, seed: int = 0
 ) -> tuple[float, NDArray]:
@@ -299,3 +280,12 @@ def input_singularity(
     det = np.linalg.det(np.tensordot(cand, B[:, -m:, :], axes=(1, 0)))
     k = int(np.argmin(det))
     return float(det[k]), cand[k]
+
+
+def __getattr__(name: str):
+    """Keep ``diagnostics.pairwise_feasibility`` importable (it moved to synthesis)."""
+    if name == "pairwise_feasibility":
+        import importlib
+
+        return importlib.import_module(f"{__package__}.synthesis").pairwise_feasibility
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -24,7 +24,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .blocks import NumpyOps, Vars
 from .diagnostics import largest_eigenvalues
-from .synthesis import (
+from .problem import (
     BOUND_TOL,
     PDCDesign,
     VerificationReport,
