@@ -10,6 +10,7 @@ chapters:
   - file: comparison
   - file: conclusions
   - file: other_systems
+  - file: using_ts
   - file: api
   - file: scorecard
   - file: status

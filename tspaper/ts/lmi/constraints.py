@@ -52,7 +52,7 @@ class Constraint:
         Parameters
         ----------
         ctx : object
-            The context of :func:`tspaper.ts.lmi.synthesis.constraint_blocks`:
+            The context of :func:`tspaper.ts.lmi.problem.constraint_blocks`:
             the vertex systems ``A`` and ``B``, the decision variables
             ``vars`` (:class:`~tspaper.ts.lmi.blocks.Vars`), the backend
             ``ops``, the ``relaxation``, ``time`` and the sizes ``n`` and ``m``.

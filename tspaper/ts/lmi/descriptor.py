@@ -210,7 +210,7 @@ def design_descriptor_pdc(
     ------
     RuntimeError
         If the solver does not return a point that passes the re-check
-        (:class:`~tspaper.ts.lmi.synthesis.InfeasibleLMI` on a certificate of
+        (:class:`~tspaper.ts.lmi.problem.InfeasibleLMI` on a certificate of
         infeasibility).
     """
     import cvxpy as cp

@@ -3,8 +3,8 @@
 Holds :func:`phase_one` (minimise the largest block eigenvalue),
 :func:`best_margin` (audit fixed X and gains) and :func:`input_singularity`.
 It sits below :mod:`.verify` and :mod:`.synthesis` and imports neither;
-:func:`pairwise_feasibility`, which runs designs, lives in
-:mod:`.synthesis` (still importable from here).
+``pairwise_feasibility``, which runs designs, lives in :mod:`.synthesis`
+(and is still importable from here).
 """
 
 from __future__ import annotations
@@ -25,7 +25,6 @@ __all__ = [
     "PhaseOne",
     "phase_one",
     "best_margin",
-    "pairwise_feasibility",  # noqa: F822 (served by __getattr__ from synthesis)
     "input_singularity",
     "largest_eigenvalues",
 ]

@@ -440,7 +440,7 @@ def constraint_blocks(ctx: object, uncertainty, constraints) -> tuple[dict, dict
     Parameters
     ----------
     ctx : object
-        The module's private context, as :class:`PDCProblem`, the
+        The module's private context, as :class:`~tspaper.ts.lmi.synthesis.PDCProblem`, the
         diagnostics and the re-checks build it: the vertex systems ``A``
         and ``B``, the decision variables ``vars``
         (:class:`~tspaper.ts.lmi.blocks.Vars`), the backend ``ops``, the

@@ -2,10 +2,12 @@
 
 Holds :class:`PDCProblem` (a cvxpy problem compiled once, with the decay
 rate and any user parameters as DPP parameters), :func:`design_pdc`,
-:func:`try_design`, :func:`max_decay_rate`, the result :class:`PDCDesign`
-and the three outcomes: a certified design, :class:`InfeasibleLMI` and
-:class:`LMINumericalError`. The blocks are in :mod:`.blocks`, the
-relaxations in :mod:`.relaxations`, the checks in :mod:`tspaper.ts.lmi.verify`.
+:func:`try_design`, :func:`max_decay_rate` and :func:`pairwise_feasibility`.
+The result :class:`~tspaper.ts.lmi.problem.PDCDesign` and the outcomes (a
+certified design, :class:`~tspaper.ts.lmi.problem.InfeasibleLMI`,
+:class:`~tspaper.ts.lmi.problem.LMINumericalError`) are in :mod:`.problem`,
+the blocks in :mod:`.blocks`, the relaxations in :mod:`.relaxations`, the
+checks in :mod:`tspaper.ts.lmi.verify`.
 
 For the closed loop x' = Σ_i Σ_j h_i h_j (A_i − B_i F_j + ΔA) x and
 V = xᵀ X⁻¹ x, the decay-rate condition V̇ <= −2αV is a double sum of the
@@ -35,12 +37,11 @@ from .affine import AffineOps
 from .blocks import CvxpyOps, Vars
 from .constraints import Constraint, GainBound, InsideBox
 from .diagnostics import phase_one
-from .problem import (  # re-exported: their home was this module
-    BOUND_TOL,
+from .problem import BOUND_TOL as BOUND_TOL  # re-exported: their home was this module
+from .problem import (
     EPS,
     EPS_SCALED,
     MARGIN,
-    OBJECTIVES,
     DecayRateUnbounded,
     InfeasibleLMI,
     LMINumericalError,
@@ -53,30 +54,21 @@ from .problem import (  # re-exported: their home was this module
     _is_expression,
     constraint_blocks,
 )
+from .problem import OBJECTIVES as OBJECTIVES
 from .relaxations import get_relaxation
 from .verify import verify
 
 __all__ = [
-    "InfeasibleLMI",
-    "LMINumericalError",
-    "DecayRateUnbounded",
-    "PDCDesign",
-    "VerificationReport",
-    "Outcome",
     "PDCProblem",
     "design_pdc",
     "try_design",
     "max_decay_rate",
     "DecayRateSearch",
-    "constraint_blocks",
-    "FALLBACK_SOLVERS",
-    "EPS",
-    "EPS_SCALED",
-    "MARGIN",
-    "OBJECTIVES",
-    "BOUND_TOL",
     "pairwise_feasibility",
+    "FALLBACK_SOLVERS",
 ]
+# The outcomes, margins and constraint_blocks live in .problem and are imported
+# here under their old names (``from .synthesis import InfeasibleLMI`` works).
 
 #: Solvers tried, in order, after a numerical failure (those installed, other than
 #: the problem's own), and the options they run with.
@@ -547,7 +539,7 @@ class PDCProblem:
         fallback: bool = False,
         solver_options: Mapping[str, Any] | None = None,
     ) -> Outcome:
-        """As :meth:`solve`, but return an :class:`Outcome` instead of raising."""
+        """As :meth:`solve`, but return an :class:`~tspaper.ts.lmi.problem.Outcome` instead of raising."""
         try:
             return Outcome(
                 "certified",
@@ -659,7 +651,7 @@ def design_pdc(system, alpha: float = 0.0, **kwargs) -> PDCDesign:
 
 
 def try_design(system, alpha: float = 0.0, **kwargs) -> Outcome:
-    """As :func:`design_pdc`, but return an :class:`Outcome` (no diagnosis by default).
+    """As :func:`design_pdc`, but return an :class:`~tspaper.ts.lmi.problem.Outcome` (no diagnosis by default).
 
     Examples
     --------
@@ -712,7 +704,7 @@ def max_decay_rate(
     """Largest certified decay rate, by bisection on α (compiled once).
 
     Each trial starts cold; a numerical failure is retried with the other
-    installed solvers (:attr:`PDCProblem.fallback_solvers`) before it
+    installed solvers (``PDCProblem.fallback_solvers``) before it
     counts as "not certified". The result is the largest α *certified*;
     it brackets the supremum of the conditions when ``failed`` is empty.
 
