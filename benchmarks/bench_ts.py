@@ -73,6 +73,9 @@ def main():
         "design_pdc fang": lambda: lmi.design_pdc(
             model, 0.5, gain_bound=50.0, relaxation="fang"
         ),
+        "design_pdc polya-2 (Sala & Ariño)": lambda: lmi.design_pdc(
+            model, 0.5, gain_bound=50.0, relaxation=lmi.polya(2)
+        ),
         "common_lyapunov, closed loop": lambda: lmi.common_lyapunov(
             model, base.F, alpha=0.25
         ),

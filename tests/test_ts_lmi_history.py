@@ -85,3 +85,19 @@ def test_max_decay_rate_reports_points_rescued_by_the_fallback():
 def test_unknown_solve_keyword_raises_type_error():
     with pytest.raises(TypeError):
         lmi.design_pdc([UNSTABLE], 0.1, relaxtion="tuan")
+
+
+def test_the_bisection_of_the_reported_case_replays_on_fresh_problems():
+    # The case of the report (two rules, ‖F_i‖ <= 3.65, wtg, reported 0.6615):
+    # alpha_max first (infeasible), then the bisection. Every trial's outcome
+    # must be that of a fresh problem at the same α, and the result must
+    # bracket the fresh problems' boundary to the tolerance.
+    tol = 1e-3
+    res = lmi.max_decay_rate(TWO, gain_bound=3.65, tol=tol, alpha_max=100.0)
+    assert res.history[1] == (100.0, "infeasible") and not res.failed
+
+    def fresh(alpha):
+        return lmi.try_design(TWO, alpha, gain_bound=3.65).status
+
+    assert all(fresh(a) == s for a, s in res.history)
+    assert fresh(res.alpha) == "certified" and fresh(res.alpha + 2 * tol) != "certified"

@@ -40,6 +40,7 @@ from .relaxations import (
     Relaxation,
     contains,
     get_relaxation,
+    polya,
     register,
 )
 from .synthesis import (
@@ -102,6 +103,7 @@ __all__ = [
     "PRODUCT_RELAXATIONS",
     "INCLUSIONS",
     "contains",
+    "polya",
     "Relaxation",
     "get_relaxation",
     "register",

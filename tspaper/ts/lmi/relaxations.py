@@ -59,6 +59,11 @@ Not nested (the counterexamples are tests, tests/test_ts_lmi_lattice.py):
 - tuan ⊄ kim-lee: the two-rule ``TWO`` system of the tests with
   ‖F_i‖ <= 7 at α = 1.634: tuan certifies, kim-lee's phase-one value is
   positive.
+- The Pólya relaxations ``"polya-d"`` (:func:`polya`, not in the registry's
+  table) form their own chain, wtg = polya-0 ⊆ polya-1 ⊆ polya-2 ⊆ …
+  (proof in :func:`polya_blocks`); with no slack variables they certify
+  less than the slack relaxations at small d (on Fang et al.'s Example 1,
+  polya-3 certifies about a third of what fang does).
 - tuan versus liu-zhang and fang: no inclusion is proved, and no
   counterexample was found (random 2 × 2 blocks with r = 2 and 3 pushed to
   Tuan's boundary); treat them as not known to be nested.
@@ -80,6 +85,8 @@ __all__ = [
     "relax_family",
     "INCLUSIONS",
     "contains",
+    "polya",
+    "polya_blocks",
 ]
 
 Block = Any
@@ -139,12 +146,19 @@ def register(
 
 
 def get_relaxation(name: str) -> Relaxation:
-    """Return the registered relaxation ``name``; a clear error for unknown names."""
+    """Return the registered relaxation ``name``; a clear error for unknown names.
+
+    Besides the registered names, ``"polya-d"`` (d = 0, 1, 2, …) names the
+    Pólya relaxation of degree d (:func:`polya`), made on first use.
+    """
     found = RELAXATIONS.get(name) or PRODUCT_RELAXATIONS.get(name)
+    if found is None and name.startswith("polya-") and name[6:].isdigit():
+        found = _polya_relaxation(int(name[6:]))
     if found is None:
         raise ValueError(
             f"unknown relaxation {name!r}; registered: {', '.join(RELAXATIONS)}; "
-            f"for product memberships: {', '.join(PRODUCT_RELAXATIONS)}"
+            f"for product memberships: {', '.join(PRODUCT_RELAXATIONS)}; and "
+            "'polya-d' for the Pólya relaxation of degree d"
         )
     return found
 
@@ -346,3 +360,98 @@ def tensor(Y, r, k, ops, prefix=""):
         label = "".join(str(v) for v in t)
         out[f"ii {base + 1}" if not mixed else f"pair type {label}"] = block
     return out
+
+
+# --------------------------------------------------------------------------
+# Pólya relaxations of chosen degree (Sala & Ariño 2007)
+# --------------------------------------------------------------------------
+def _multi_indices(r: int, total: int):
+    """Every α ∈ ℕ^r with |α| = total, in lexicographic order."""
+    if r == 1:
+        yield (total,)
+        return
+    for first in range(total, -1, -1):
+        for rest in _multi_indices(r - 1, total - first):
+            yield (first,) + rest
+
+
+def _multinomial(beta) -> int:
+    from math import factorial
+
+    out = factorial(sum(beta))
+    for b in beta:
+        out //= factorial(b)
+    return out
+
+
+def polya_blocks(Y, r, k, ops, prefix="", degree: int = 1):
+    """Pólya's relaxation of degree d: every coefficient of (Σ h)^d Σ h_i h_j Υ_ij ≺ 0.
+
+    Sala & Ariño (2007), Fuzzy Sets and Systems 158(24):2671-2686. On the
+    simplex Σ_k h_k = 1, so Σ_ij h_i h_j Υ_ij = (Σ_k h_k)^d Σ_ij h_i h_j Υ_ij
+    = Σ_{|α| = d+2} h^α C_α with
+
+        C_α = Σ_{i,j : α − e_i − e_j ≥ 0} d! / (α − e_i − e_j)! · Υ_ij,
+
+    and h^α >= 0, not all zero: if every C_α ≺ 0, the double sum is ≺ 0.
+    Each block here is C_α divided by the sum of its weights (a positive
+    scale, so the margin compares with that of "wtg"). Degree 0 is "wtg".
+    Degree d ⊆ degree d + 1: multiplying by Σ_k h_k once more makes each
+    coefficient of degree d + 1 a sum of coefficients of degree d, so the
+    conditions of degree d + 1 hold whenever those of degree d do; and by
+    Pólya's theorem every strictly negative double sum is certified at some
+    finite degree. There are C(r + d + 1, d + 2) blocks (35 for r = 4, d = 2),
+    named "polya α" with α written as digits.
+    """
+    if degree < 0:
+        raise ValueError(f"the Pólya degree must be >= 0, got {degree}")
+    out = {}
+    for alpha in _multi_indices(r, degree + 2):
+        terms, weights = [], 0
+        for i in range(r):
+            for j in range(r):
+                beta = list(alpha)
+                beta[i] -= 1
+                beta[j] -= 1
+                if min(beta) < 0:
+                    continue
+                w = _multinomial(beta)
+                terms.append((w, Y(i, j)))
+                weights += w
+        block = terms[0][1] * (terms[0][0] / weights)
+        for w, term in terms[1:]:
+            block = block + term * (w / weights)
+        out["polya " + "".join(str(a) for a in alpha)] = block
+    return out
+
+
+_POLYA: dict[int, Relaxation] = {}
+
+
+def _polya_relaxation(degree: int) -> Relaxation:
+    if degree not in _POLYA:
+
+        def build(Y, r, k, ops, prefix=""):
+            return polya_blocks(Y, r, k, ops, prefix, degree)
+
+        _POLYA[degree] = Relaxation(
+            f"polya-{degree}",
+            build,
+            "Sala & Ariño (2007), Fuzzy Sets and Systems 158(24):2671-2686",
+        )
+    return _POLYA[degree]
+
+
+def polya(degree: int) -> str:
+    """Return the name of the Pólya relaxation of ``degree``, for ``relaxation=``.
+
+    Examples
+    --------
+    >>> polya(2)
+    'polya-2'
+    >>> get_relaxation(polya(2)).citation.startswith("Sala")
+    True
+    """
+    if not isinstance(degree, int) or degree < 0:
+        raise ValueError(f"the Pólya degree must be an integer >= 0, got {degree!r}")
+    return _polya_relaxation(degree).name
