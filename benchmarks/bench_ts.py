@@ -82,6 +82,9 @@ def main():
         "common_lyapunov, open loop (4 A_i)": lambda: lmi.common_lyapunov(
             [A + np.diag([-1, -1, -1, -1.0]) for A, _ in model.vertices()]
         ),
+        "fuzzy_lyapunov (Mozelli), given gains, φ = 0.5": lambda: lmi.fuzzy_lyapunov(
+            model.vertices(), 0.5, base.F
+        ),
         "H∞ design (L2Gain, min γ)": lambda: lmi.design_pdc(
             model,
             0.0,
@@ -103,6 +106,9 @@ def main():
     for name, fn in cases.items():
         t, out = timed(fn)
         design = getattr(out, "design", out)
+        if isinstance(design, lmi.FuzzyLyapunov):
+            print(f"{name:42s} {t:7.3f}  worst block {design.worst:.3g}")
+            continue
         extra = {
             "l2": out.gamma if isinstance(out, lmi.L2GainBound) else design.l2_gain,
             "cost": design.cost_bound,

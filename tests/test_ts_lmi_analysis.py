@@ -89,3 +89,56 @@ def test_discrete_open_loop_common_lyapunov():
 def test_gains_without_input_matrices_raise():
     with pytest.raises(ValueError, match="input matrices"):
         common_lyapunov(pair(1.0), np.zeros((2, 1, 2)))
+
+
+def test_fuzzy_lyapunov_certifies_slow_blends_of_a_pair_without_a_cqlf():
+    # k = 2.5: no common quadratic function (Shorten–Narendra). With
+    # |ḣ| <= 0.1 a fuzzy Lyapunov function exists, and V(x(t), h(t)) decreases
+    # along a simulated trajectory whose memberships vary that slowly:
+    # h1 = 0.5 + 0.5 sin(0.2 t), |ḣ1| <= 0.1 (checked without the LMI code).
+    from scipy.integrate import solve_ivp
+
+    from tspaper.ts.lmi.analysis import fuzzy_lyapunov
+
+    A = pair(2.5)
+    assert not shorten_narendra(*A)
+    V = fuzzy_lyapunov(A, 0.1, method="tanaka")
+
+    def h(t):
+        h1 = 0.5 + 0.5 * np.sin(0.2 * t)
+        return np.array([h1, 1 - h1])
+
+    sol = solve_ivp(
+        lambda t, x: np.tensordot(h(t), A, axes=(0, 0)) @ x,
+        (0, 30),
+        [1.0, -0.5],
+        max_step=0.01,
+        rtol=1e-9,
+        atol=1e-12,
+    )
+    values = np.array([V.value(x, h(t)) for t, x in zip(sol.t, sol.y.T)])
+    assert np.all(np.diff(values) < 0)
+
+
+def test_mozelli_contains_tanaka_hori_wang_on_a_phi_grid():
+    from tspaper.ts.lmi.analysis import fuzzy_lyapunov
+
+    def ok(phi, method):
+        try:
+            fuzzy_lyapunov(pair(2.5), phi, method=method)
+            return True
+        except (lmi.InfeasibleLMI, lmi.LMINumericalError):
+            return False
+
+    grid = [0.05, 0.2, 0.3, 0.4, 0.6]
+    tanaka = [ok(p, "tanaka") for p in grid]
+    mozelli = [ok(p, "mozelli") for p in grid]
+    assert any(tanaka) and not all(tanaka)
+    assert all(m for t, m in zip(tanaka, mozelli) if t)
+
+
+def test_fuzzy_lyapunov_rejects_a_negative_bound():
+    from tspaper.ts.lmi.analysis import fuzzy_lyapunov
+
+    with pytest.raises(ValueError, match="phi"):
+        fuzzy_lyapunov(pair(1.0), -0.1)

@@ -7,7 +7,13 @@ cost), :mod:`.synthesis`, :mod:`.analysis` (given gains or the open loop),
 is built.
 """
 
-from .analysis import L2GainBound, common_lyapunov, l2_gain
+from .analysis import (
+    FuzzyLyapunov,
+    L2GainBound,
+    common_lyapunov,
+    fuzzy_lyapunov,
+    l2_gain,
+)
 from .constraints import (
     ConicSector,
     Constraint,
@@ -89,6 +95,8 @@ __all__ = [
     "common_lyapunov",
     "l2_gain",
     "L2GainBound",
+    "fuzzy_lyapunov",
+    "FuzzyLyapunov",
     "DescriptorModel",
     "DescriptorDesign",
     "design_descriptor_pdc",

@@ -15,13 +15,19 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from ..sector import SectorModel
 from .performance import L2Gain
 from .synthesis import PDCDesign, PDCProblem
 
-__all__ = ["common_lyapunov", "l2_gain", "L2GainBound"]
+__all__ = [
+    "common_lyapunov",
+    "l2_gain",
+    "L2GainBound",
+    "fuzzy_lyapunov",
+    "FuzzyLyapunov",
+]
 
 
 def _closed_loop_system(system, gains):
@@ -209,3 +215,139 @@ def l2_gain(
     )
     design = prob.solve(alpha, fallback=True)
     return L2GainBound(float(design.slack["l2_gain"]), design)
+
+
+@dataclass(frozen=True)
+class FuzzyLyapunov:
+    """A fuzzy (non-quadratic) Lyapunov function V = xᵀ(Σ_k h_k P_k)x.
+
+    Attributes
+    ----------
+    P : ndarray (r, n, n)
+        The matrices P_k ≻ 0.
+    phi : ndarray (r,)
+        The bounds |ḣ_k| <= φ_k the certificate assumes.
+    method : str
+        "tanaka" (Tanaka, Hori & Wang 2003) or "mozelli" (Mozelli,
+        Palhares & Avellar 2009).
+    worst : float
+        Largest eigenvalue over the re-checked blocks (negative: certified).
+    """
+
+    P: NDArray
+    phi: NDArray
+    method: str
+    worst: float
+
+    def value(self, x: ArrayLike, h: ArrayLike) -> NDArray:
+        """V(x) = xᵀ(Σ h_k P_k)x at states (..., n) and memberships (..., r)."""
+        Ph = np.tensordot(np.asarray(h, float), self.P, axes=(-1, 0))
+        x = np.asarray(x, float)
+        return np.einsum("...i,...ij,...j->...", x, Ph, x)
+
+
+def fuzzy_lyapunov(
+    vertices,
+    phi: ArrayLike,
+    gains: ArrayLike | None = None,
+    *,
+    method: str = "mozelli",
+    solver: str = "CLARABEL",
+    margin: float = 1e-6,
+) -> FuzzyLyapunov:
+    """Stability with V = xᵀ(Σ_k h_k P_k)x when the memberships vary slowly, |ḣ_k| <= φ_k.
+
+    V̇ = Σ_k ḣ_k xᵀP_k x + Σ h_i h_k xᵀ(A_iᵀP_k + P_kA_i)x. Tanaka, Hori &
+    Wang (2003): with P_k ≻ 0, Σ ḣ_k P_k ⪯ P_φ = Σ φ_k P_k. Mozelli et al.
+    (2009) use Σ_k ḣ_k = 0: Σ ḣ_k P_k = Σ ḣ_k (P_k + Y) ⪯ Σ φ_k (P_k + Y) for
+    any symmetric Y with P_k + Y ⪰ 0, which contains the former (Y = 0).
+    Open loop: Υ_ik = A_iᵀP_k + P_kA_i + P_φ, with Υ_ii ≺ 0 and
+    Υ_ik + Υ_ki ≺ 0 (the WTG grouping of Σ h_i h_k Υ_ik). With given PDC
+    gains, for every k: Σ_ij h_i h_j (G_ijᵀP_k + P_kG_ij) + P_φ ≺ 0 by WTG over
+    (i, j), G_ij = A_i − B_iF_j, whose average over h_k is V̇'s bound.
+    Normalised by P_k ⪰ I; every block is re-checked in numpy.
+
+    Parameters
+    ----------
+    vertices : sequence of A_i, or of (A_i, B_i) with ``gains``
+    phi : array_like (r,) or float
+        Bounds on |ḣ_k| (1/s), the same for every k if a float.
+    gains : array_like (r, m, n), optional
+    method : {"mozelli", "tanaka"}
+
+    Raises
+    ------
+    InfeasibleLMI
+        No such function (for these conditions).
+    ValueError
+        Negative φ, an unknown method, bad shapes.
+    """
+    import cvxpy as cp
+
+    from .problem import InfeasibleLMI, LMINumericalError
+
+    if method not in ("mozelli", "tanaka"):
+        raise ValueError(f"method must be 'mozelli' or 'tanaka', got {method!r}")
+    pairs, F = _closed_loop_system(list(vertices), gains)
+    A = np.array([np.asarray(a, float) for a, _ in pairs])
+    B = np.array([np.asarray(b, float) for _, b in pairs])
+    F = np.asarray(F, float)
+    r, n = A.shape[0], A.shape[1]
+    phi = np.broadcast_to(np.asarray(phi, float), (r,)).copy()
+    if np.any(phi < 0) or not np.all(np.isfinite(phi)):
+        raise ValueError("phi must be finite and non-negative")
+    P = [cp.Variable((n, n), symmetric=True, name=f"P{k + 1}") for k in range(r)]
+    Y = cp.Variable((n, n), symmetric=True, name="Y") if method == "mozelli" else None
+
+    def build(P, Y, ops):
+        Pphi = sum(phi[k] * (P[k] + (Y if Y is not None else 0)) for k in range(r))
+        strict, bounds = {}, {}
+        for k in range(r):
+            bounds[f"P{k + 1} >= I"] = np.eye(n) - P[k]
+            if Y is not None:
+                bounds[f"P{k + 1} + Y >= 0"] = -(P[k] + Y)
+        if gains is None:
+
+            def Ups(i, k):
+                return A[i].T @ P[k] + P[k] @ A[i] + Pphi
+
+            for i in range(r):
+                strict[f"ii {i + 1}"] = Ups(i, i)
+                for k in range(i + 1, r):
+                    strict[f"pair {i + 1},{k + 1}"] = Ups(i, k) + Ups(k, i)
+        else:
+            for k in range(r):
+
+                def Ups(i, j, k=k):
+                    G = A[i] - B[i] @ F[j]
+                    return G.T @ P[k] + P[k] @ G + Pphi
+
+                for i in range(r):
+                    strict[f"P{k + 1} ii {i + 1}"] = Ups(i, i)
+                    for j in range(i + 1, r):
+                        strict[f"P{k + 1} pair {i + 1},{j + 1}"] = Ups(i, j) + Ups(j, i)
+        return strict, bounds
+
+    strict, bounds = build(P, Y, None)
+    cons = [(b + b.T) / 2 << -margin * np.eye(b.shape[0]) for b in strict.values()]
+    cons += [(b + b.T) / 2 << 0 for b in bounds.values()]
+    prob = cp.Problem(cp.Minimize(0), cons)
+    try:
+        prob.solve(solver=solver.upper())
+        status = prob.status
+    except cp.error.SolverError as err:
+        raise LMINumericalError(f"solver_error: {err}", "the solver stopped") from err
+    if status == "infeasible":
+        raise InfeasibleLMI(status, [], float("nan"), "lower phi or try 'mozelli'")
+    if status not in ("optimal", "optimal_inaccurate"):
+        raise LMINumericalError(status, f"the solver returned {status!r}")
+    Pv = np.array([(p.value + p.value.T) / 2 for p in P])
+    Yv = None if Y is None else (Y.value + Y.value.T) / 2
+    s_num, b_num = build(list(Pv), Yv, None)
+    worst = max(np.linalg.eigvalsh((b + b.T) / 2).max() for b in s_num.values())
+    worst_b = max(np.linalg.eigvalsh((b + b.T) / 2).max() for b in b_num.values())
+    if worst >= -1e-2 * margin or worst_b > 1e-7 * (1 + np.abs(Pv).max()):
+        raise LMINumericalError(
+            status, f"the point fails the numpy re-check ({worst:.3g})"
+        )
+    return FuzzyLyapunov(Pv, phi, method, float(worst))
