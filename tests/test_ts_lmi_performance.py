@@ -115,3 +115,34 @@ def test_bad_performance_input_raises(make):
 def test_objective_without_its_constraint_raises():
     with pytest.raises(ValueError, match="L2Gain"):
         lmi.PDCProblem(TWO, objective="l2_gain")
+
+
+@pytest.mark.parametrize(
+    "time, a, expected",
+    [("continuous", -2.0, 1 / 1.5), ("discrete", 0.3, 1 / (1 - 0.8))],
+)
+def test_robust_l2_gain_of_a_scalar_system_is_its_worst_case(time, a, expected):
+    # x' = (a + δ) x + w (or x⁺), z = x, |δ| <= 0.5: the worst case is the
+    # constant δ = +0.5, of gain 1/|a + 0.5| (continuous) or 1/(1 − (a + 0.5))
+    # (discrete); the S-procedure bound is exact here.
+    from tspaper.ts import NormBounded
+
+    unc = NormBounded(np.array([[0.5]]), np.array([[1.0]]))
+    res = l2_gain([np.array([[a]])], None, [[1.0]], [[1.0]], uncertainty=unc, time=time)
+    nominal = l2_gain([np.array([[a]])], None, [[1.0]], [[1.0]], time=time)
+    assert res.gamma == pytest.approx(expected, rel=1e-3)
+    assert nominal.gamma < res.gamma and res.design.report.certified
+
+
+def test_guaranteed_cost_refuses_uncertainty():
+    from tspaper.ts import NormBounded
+
+    unc = NormBounded(np.array([[0.5], [0.0]]), np.array([[1.0, 0.0]]))
+    with pytest.raises(ValueError, match="nominal"):
+        lmi.design_pdc(
+            TWO,
+            0.0,
+            uncertainty=unc,
+            constraints=(GuaranteedCost(np.eye(2), np.eye(1), [1.0, 0.0]),),
+            objective="cost",
+        )

@@ -78,6 +78,10 @@ class L2Gain(Constraint):
         [[−X, G_ij, Bw_i, 0], [G_ijᵀ, −X, 0, H_ijᵀ], [Bw_iᵀ, 0, −γI, Dwᵀ],
          [0, H_ij, Dw, −γI]] ≺ 0.
 
+    With norm-bounded uncertainty in the problem, the blocks are made robust
+    to it (see :meth:`blocks`); :class:`GuaranteedCost` refuses uncertainty
+    (ValueError).
+
     For one rule these are the bounded real lemma (Boyd et al. 1994, §7.5;
     Gahinet & Apkarian 1994), which is exact: the least γ is the H∞ norm.
     For PDC they are the conditions of Tanaka & Wang (2001), ch. 8, relaxed
@@ -134,29 +138,55 @@ class L2Gain(Constraint):
         return Bw, C, D, Dw, p, q
 
     def blocks(self, ctx):
-        """Return the relaxed bounded-real blocks, named "l2 …"."""
+        """Return the relaxed bounded-real blocks, named "l2 …".
+
+        With the problem's norm-bounded uncertainty ΔA = H Δ W (‖Δ‖ <= 1),
+        the blocks are robust by the S-procedure with a scalar ε >= 0
+        (``slack["l2_unc"]``): εHHᵀ is added where ΔA X enters and the
+        border W X closes with −εI.
+        """
         Bw, C, D, Dw, p, q = self._matrices(ctx)
         X, M, ops = ctx.vars.X, ctx.vars.M, ctx.ops
         n = ctx.n
         g = ctx.variable("l2_gain") if self.gamma is None else self.gamma
         Iq, Ip = g * np.eye(q), g * np.eye(p)
         Z = np.zeros
+        unc = ctx.uncertainty if getattr(ctx, "uncertainty", None) else None
+        if unc is not None:
+            Hu, Wu = np.asarray(unc.H, float), np.asarray(unc.W, float)
+            e = ctx.variable("l2_unc")
+            HH, WX, c = e * (Hu @ Hu.T), Wu @ X, Wu.shape[0]
 
         def family(i, j):
             G = ctx.A[i] @ X - ctx.B[i] @ M[j]
             H = C[i] @ X - D[i] @ M[j]
             if ctx.time == "continuous":
-                return ops.bmat(
-                    [[G + G.T, Bw[i], H.T], [Bw[i].T, -Iq, Dw.T], [H, Dw, -Ip]]
-                )
-            return ops.bmat(
-                [
-                    [-X, G, Bw[i], Z((n, p))],
-                    [G.T, -X, Z((n, q)), H.T],
-                    [Bw[i].T, Z((q, n)), -Iq, Dw.T],
-                    [Z((p, n)), H, Dw, -Ip],
+                rows = [
+                    [G + G.T, Bw[i], H.T],
+                    [Bw[i].T, -Iq, Dw.T],
+                    [H, Dw, -Ip],
                 ]
-            )
+                if unc is None:
+                    return ops.bmat(rows)
+                rows[0][0] = rows[0][0] + HH
+                rows[0].append(WX.T)
+                rows[1].append(Z((q, c)))
+                rows[2].append(Z((p, c)))
+                rows.append([WX, Z((c, q)), Z((c, p)), -e * np.eye(c)])
+                return ops.bmat(rows)
+            rows = [
+                [-X, G, Bw[i], Z((n, p))],
+                [G.T, -X, Z((n, q)), H.T],
+                [Bw[i].T, Z((q, n)), -Iq, Dw.T],
+                [Z((p, n)), H, Dw, -Ip],
+            ]
+            if unc is None:
+                return ops.bmat(rows)
+            rows[0][0] = rows[0][0] + HH
+            for k, (row, size) in enumerate(zip(rows, (n, n, q, p))):
+                row.append(WX.T if k == 1 else Z((size, c)))
+            rows.append([Z((c, n)), WX, Z((c, q)), Z((c, p)), -e * np.eye(c)])
+            return ops.bmat(rows)
 
         return ctx.relax(family, "l2")
 
@@ -221,6 +251,11 @@ class GuaranteedCost(Constraint):
 
     def blocks(self, ctx):
         """Return the relaxed cost blocks ("cost …") and, with x0, its bound block."""
+        if getattr(ctx, "uncertainty", None) is not None:
+            raise ValueError(
+                "GuaranteedCost holds for the nominal vertices only: remove the "
+                "norm-bounded uncertainty, or bound the cost per vertex system"
+            )
         n, m = ctx.n, ctx.m
         L, Rh = self._weights(n, m)
         X, M, ops = ctx.vars.X, ctx.vars.M, ctx.ops

@@ -400,6 +400,9 @@ class _Context:
     n: int
     m: int
     scalars: dict = field(default_factory=dict)
+    #: The problem's norm-bounded uncertainty (set by constraint_blocks), for
+    #: constraints that make their blocks robust to it.
+    uncertainty: Any = None
 
     def relax(self, family, prefix: str) -> dict:
         return relax_family(family, len(self.A), self.relaxation, self.ops, prefix)
@@ -459,6 +462,7 @@ def constraint_blocks(ctx: object, uncertainty, constraints) -> tuple[dict, dict
     fam = lyapunov_family(ctx.A, ctx.B, ctx.vars, ctx.ops, uncertainty, ctx.time)
     strict = ctx.relax(fam, "")
     bounds = {}
+    ctx.uncertainty = uncertainty
     for c in constraints:
         (strict if c.strict else bounds).update(c.blocks(ctx))
         bounds.update(c.bound_blocks(ctx))
