@@ -38,6 +38,12 @@ from .diagnostics import (
     input_singularity,
     phase_one,
 )
+from .observer import (
+    ObserverBasedPDC,
+    ObserverDesign,
+    design_observer,
+    observer_based_pdc,
+)
 from .performance import GuaranteedCost, L2Gain
 from .relaxations import (
     INCLUSIONS,
@@ -97,6 +103,10 @@ __all__ = [
     "L2GainBound",
     "fuzzy_lyapunov",
     "FuzzyLyapunov",
+    "design_observer",
+    "ObserverDesign",
+    "observer_based_pdc",
+    "ObserverBasedPDC",
     "DescriptorModel",
     "DescriptorDesign",
     "design_descriptor_pdc",
