@@ -98,6 +98,9 @@ def main():
             constraints=(lmi.GuaranteedCost(np.eye(4), np.eye(2), x0),),
             objective="cost",
         ),
+        "design_observer, y = (θ1, θ2), α = 1": lambda: lmi.design_observer(
+            [(A, np.eye(2, 4)) for A, _ in model.vertices()], 1.0
+        ),
         "max_decay_rate, ‖F‖ <= 50, tol 1e-2": lambda: lmi.max_decay_rate(
             model, gain_bound=50.0, tol=1e-2, alpha_max=20.0
         ),
@@ -106,7 +109,7 @@ def main():
     for name, fn in cases.items():
         t, out = timed(fn)
         design = getattr(out, "design", out)
-        if isinstance(design, lmi.FuzzyLyapunov):
+        if isinstance(design, lmi.FuzzyLyapunov | lmi.ObserverDesign):
             print(f"{name:42s} {t:7.3f}  worst block {design.worst:.3g}")
             continue
         extra = {
