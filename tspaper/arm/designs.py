@@ -1094,7 +1094,7 @@ def _cost_solve(params, path: LPath, omega: float):
     P = solve_continuous_are(model.A.mean(0), model.B.mean(0), Q, R)
     extent2 = np.diag(np.linalg.inv(P))[2:]
     c = float(np.max(extent2 / model.limits[2:] ** 2))
-    cost = GuaranteedCost(c * Q, c * R)
+    cost = GuaranteedCost(c * Q, c * R, nominal=True)
     problem = _tracking_lmis(model, budget, extra=(cost,))
     try:
         pdc = problem.solve(REGULATOR_ALPHA)

@@ -7,7 +7,13 @@ cost), :mod:`.synthesis`, :mod:`.analysis` (given gains or the open loop),
 is built.
 """
 
-from .analysis import L2GainBound, common_lyapunov, l2_gain
+from .analysis import (
+    FuzzyLyapunov,
+    L2GainBound,
+    common_lyapunov,
+    fuzzy_lyapunov,
+    l2_gain,
+)
 from .constraints import (
     ConicSector,
     Constraint,
@@ -30,8 +36,13 @@ from .diagnostics import (
     PhaseOne,
     best_margin,
     input_singularity,
-    pairwise_feasibility,
     phase_one,
+)
+from .observer import (
+    ObserverBasedPDC,
+    ObserverDesign,
+    design_observer,
+    observer_based_pdc,
 )
 from .performance import GuaranteedCost, L2Gain
 from .relaxations import (
@@ -41,6 +52,7 @@ from .relaxations import (
     Relaxation,
     contains,
     get_relaxation,
+    polya,
     register,
 )
 from .synthesis import (
@@ -57,6 +69,7 @@ from .synthesis import (
     VerificationReport,
     design_pdc,
     max_decay_rate,
+    pairwise_feasibility,
     try_design,
 )
 from .verify import (
@@ -88,6 +101,12 @@ __all__ = [
     "common_lyapunov",
     "l2_gain",
     "L2GainBound",
+    "fuzzy_lyapunov",
+    "FuzzyLyapunov",
+    "design_observer",
+    "ObserverDesign",
+    "observer_based_pdc",
+    "ObserverBasedPDC",
     "DescriptorModel",
     "DescriptorDesign",
     "design_descriptor_pdc",
@@ -102,6 +121,7 @@ __all__ = [
     "PRODUCT_RELAXATIONS",
     "INCLUSIONS",
     "contains",
+    "polya",
     "Relaxation",
     "get_relaxation",
     "register",

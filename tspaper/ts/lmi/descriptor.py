@@ -253,12 +253,12 @@ def design_descriptor_pdc(
     ------
     RuntimeError
         If the solver does not return a point that passes the re-check
-        (:class:`~tspaper.ts.lmi.synthesis.InfeasibleLMI` on a certificate of
+        (:class:`~tspaper.ts.lmi.problem.InfeasibleLMI` on a certificate of
         infeasibility).
     """
     import cvxpy as cp
 
-    from .synthesis import InfeasibleLMI, LMINumericalError
+    from .problem import InfeasibleLMI, LMINumericalError
 
     E, A, B = (np.asarray(a, float) for a in (model.E, model.A, model.B))
     r, n, m = B.shape
