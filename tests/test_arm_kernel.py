@@ -145,12 +145,9 @@ def test_kernel_memberships_equal_the_models_memberships(name, rng):
         x = x[np.all(np.abs(model.premises(x)) < 1e6, 1)]
     h = controllers.Memberships(model, clip)(x - (0 if shift is None else shift))
     want = np.einsum("br,rk->bk", h, F.reshape(len(F), -1))
-    got = np.array(
-        [
-            kernel._blend(0, 0, xi[0], xi[1], law.ints, law.floats, law.gains, 1.0)
-            for xi in x
-        ]
-    )
+    got = np.empty((len(x), 12))
+    for xi, row in zip(x, got):
+        kernel._blend(0, 0, xi[0], xi[1], law.ints, law.floats, law.gains, 1.0, row)
     # 1e-12: the sum over the rules runs in another order than einsum's.
     np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12)
 
@@ -327,3 +324,34 @@ def test_the_kernel_runs_unchanged_without_the_compiler():
         # The same IEEE operations compiled or interpreted: equal (JSON keeps
         # every digit of a float).
         assert r.rmse.tolist() == rmse, name
+
+
+def test_the_fast_trigonometry_agrees_with_the_exact_step_to_rounding(setup):
+    c = cmp.FAMILIES["pid+FF"].build(setup, np.array([22.6]))
+    ref = SHORT.reference(np.arange(1001) / 1000.0, P)
+    tau_d = dynamics.inverse_dynamics(ref.q, ref.dq, ref.ddq, P)
+    sample = cmp.sample_arms(8, seed=4).arms
+    plant = kernel.plant_rows(
+        sample.coeffs, sample.k1, sample.k2,
+        (sample.tau_s, sample.tau_c, sample.v_s, sample.v_stick),
+    )  # fmt: skip
+    runs = [
+        kernel.execute(
+            c.kernel_law(ref, 1e-3, 8),
+            plant,
+            ref,
+            tau_d,
+            dt=1e-3,
+            substeps=2,
+            noise=NOISE,
+            period=8,
+            fast_trig=fast,
+            keep=True,
+        )  # fmt: skip
+        for fast in (False, True)
+    ]
+    # Angle addition and short series instead of libm: rounding-level
+    # differences, kept below 1e-12 by the stable closed loop.
+    np.testing.assert_allclose(runs[1].x, runs[0].x, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(runs[1].sse, runs[0].sse, rtol=1e-12)
+    assert np.array_equal(runs[1].stuck, runs[0].stuck)

@@ -37,6 +37,8 @@ __all__ = [
     "rk4_step",
     "stribeck",
     "plant_step",
+    "plant_step_fast",
+    "rk4_step_fast",
     "sine_slope",
     "premises",
     "control",
@@ -220,6 +222,101 @@ def plant_step(q1, q2, w1, w2, tau1, tau2, h, c7, f4):
     return q1, q2, w1, w2, tf1, tf2, st1, st2
 
 
+@njit(**_JIT)
+def _sincos_small(d):
+    """(sin d, cos d): Taylor series for |d| <= 1/32 (truncation below 1e-21), else libm."""
+    if not abs(d) <= 0.03125:
+        return math.sin(d), math.cos(d)
+    d2 = d * d
+    sin = d + d * d2 * (-1 / 6 + d2 * (1 / 120 + d2 * (-1 / 5040 + d2 * (1 / 362880))))
+    cos = 1 + d2 * (-1 / 2 + d2 * (1 / 24 + d2 * (-1 / 720 + d2 * (1 / 40320))))
+    return sin, cos
+
+
+@njit(**_JIT)
+def _shifted_conf(trig, d1, d2, a1, a2, a3, a4, a5):
+    """:func:`configuration_terms` at (q1 + d1, q2 + d2) by angle addition.
+
+    ``trig = (sin q1, cos q1, sin q2, cos q2, sin(q1 + q2), cos(q1 + q2))``;
+    the increments d are small (an RK4 stage), so their sines and cosines
+    are short series instead of libm calls.
+    """
+    s1, c1, s2, c2, s12, c12 = trig
+    sd1, cd1 = _sincos_small(d1)
+    sd2, cd2 = _sincos_small(d2)
+    S1 = s1 * cd1 + c1 * sd1
+    S2 = s2 * cd2 + c2 * sd2
+    C2 = c2 * cd2 - s2 * sd2
+    sd = sd1 * cd2 + cd1 * sd2
+    cd = cd1 * cd2 - sd1 * sd2
+    g12 = a5 * (s12 * cd + c12 * sd)
+    return a2 * S2, a4 * S1 + g12, g12, a1 + 2 * a2 * C2, a3 + a2 * C2, a3
+
+
+@njit(**_JIT)
+def _base_trig(q1, q2):
+    s1, c1 = math.sin(q1), math.cos(q1)
+    s2, c2 = math.sin(q2), math.cos(q2)
+    return s1, c1, s2, c2, s1 * c2 + c1 * s2, c1 * c2 - s1 * s2
+
+
+@njit(**_JIT)
+def rk4_step_fast(q1, q2, w1, w2, tau1, tau2, h, c7, trig):
+    """:func:`rk4_step` with the stage angles' sines by angle addition (4 libm calls a step).
+
+    Agrees with :func:`rk4_step` to rounding (tested to 1e-12 relative).
+    """
+    a1, a2, a3, a4, a5, k1, k2 = c7
+    conf = _shifted_conf(trig, 0.0, 0.0, a1, a2, a3, a4, a5)
+    k1c, k1d = _accelerations_from(conf, w1, w2, tau1, tau2, k1, k2)
+    hh = 0.5 * h
+    v1 = w1 + hh * k1c
+    v2 = w2 + hh * k1d
+    conf = _shifted_conf(trig, hh * w1, hh * w2, a1, a2, a3, a4, a5)
+    k2c, k2d = _accelerations_from(conf, v1, v2, tau1, tau2, k1, k2)
+    u1 = w1 + hh * k2c
+    u2 = w2 + hh * k2d
+    conf = _shifted_conf(trig, hh * v1, hh * v2, a1, a2, a3, a4, a5)
+    k3c, k3d = _accelerations_from(conf, u1, u2, tau1, tau2, k1, k2)
+    s1 = w1 + h * k3c
+    s2 = w2 + h * k3d
+    conf = _shifted_conf(trig, h * u1, h * u2, a1, a2, a3, a4, a5)
+    k4c, k4d = _accelerations_from(conf, s1, s2, tau1, tau2, k1, k2)
+    h6 = h / 6
+    return (
+        q1 + h6 * (w1 + 2 * v1 + 2 * u1 + s1),
+        q2 + h6 * (w2 + 2 * v2 + 2 * u2 + s2),
+        w1 + h6 * (k1c + 2 * k2c + 2 * k3c + k4c),
+        w2 + h6 * (k1d + 2 * k2d + 2 * k3d + k4d),
+    )
+
+
+@njit(**_JIT)
+def plant_step_fast(q1, q2, w1, w2, tau1, tau2, h, c7, f4):
+    """:func:`plant_step` with :func:`rk4_step_fast` (to rounding, 1e-12 relative)."""
+    a1, a2, a3, a4, a5, k1, k2 = c7
+    ts, tc, vs, band = f4
+    trig = _base_trig(q1, q2)
+    tf1 = 0.0
+    tf2 = 0.0
+    st1 = False
+    st2 = False
+    if ts > 0:
+        conf = _shifted_conf(trig, 0.0, 0.0, a1, a2, a3, a4, a5)
+        h1, h2, m11, m12, m22 = bias_from(conf, w1, w2, k1, k2)
+        inv = 1.0 / (m11 * m22 - m12 * m12)
+        tf1, tf2, st1, st2 = stribeck(
+            w1, w2, tau1 - h1, tau2 - h2, m22 * inv, -m12 * inv, m11 * inv,
+            ts, tc, vs, band,
+        )  # fmt: skip
+        if st1:
+            w1 = 0.0
+        if st2:
+            w2 = 0.0
+    q1, q2, w1, w2 = rk4_step_fast(q1, q2, w1, w2, tau1 - tf1, tau2 - tf2, h, c7, trig)
+    return q1, q2, w1, w2, tf1, tf2, st1, st2
+
+
 # --------------------------------------------------------------------------
 # T-S premises and memberships
 # --------------------------------------------------------------------------
@@ -296,11 +393,12 @@ def _membership(i, count, w0, w1, w2, w3):
 # The controller laws
 # --------------------------------------------------------------------------
 @njit(**_JIT)
-def control(p, j, k, y0, y1, y2, y3, i1, i2, xd, ddq, ints, floats, ff, gains, s):
+def control(p, j, k, y0, y1, y2, y3, i1, i2, xd, ddq, ints, floats, ff, gains, s, K):
     """Torques (u1, u2) of part ``p`` of a :class:`KernelLaw` for its arm ``j``.
 
     ``y`` is the measured state, (i1, i2) the integral ι_k, ``xd`` and ``ddq``
-    the reference, ``s`` the arm's gain scale (T-S laws).
+    the reference, ``s`` the arm's gain scale (T-S laws), ``K`` a scratch
+    array of 12 floats for the blended gains.
     """
     kind = ints[p, _I_KIND]
     a1, a2, a3, a4, a5 = (
@@ -316,9 +414,9 @@ def control(p, j, k, y0, y1, y2, y3, i1, i2, xd, ddq, ints, floats, ff, gains, s
     e3 = y3 - xd[k, 3]
     off = ints[p, _I_OFF] + j * ints[p, _I_ARM]
     if kind == COMPUTED_TORQUE:
-        g = gains[off : off + 6]  # kp1, kp2, kd1, kd2, ki1, ki2
-        v1 = ddq[k, 0] - g[2] * e2 - g[0] * e0 - g[4] * i1
-        v2 = ddq[k, 1] - g[3] * e3 - g[1] * e1 - g[5] * i2
+        g = gains  # kp1, kp2, kd1, kd2, ki1, ki2 from g[off]
+        v1 = ddq[k, 0] - g[off + 2] * e2 - g[off] * e0 - g[off + 4] * i1
+        v2 = ddq[k, 1] - g[off + 3] * e3 - g[off + 1] * e1 - g[off + 5] * i2
         conf = configuration_terms(y0, y1, a1, a2, a3, a4, a5)
         h1, h2, m11, m12, m22 = bias_from(conf, y2, y3, floats[p, 5], floats[p, 6])
         return m11 * v1 + m12 * v2 + h1, m12 * v1 + m22 * v2 + h2
@@ -335,21 +433,28 @@ def control(p, j, k, y0, y1, y2, y3, i1, i2, xd, ddq, ints, floats, ff, gains, s
             b2 = ff[f, k, 1] + b2
     if kind == TABLE:
         off += k * ints[p, _I_STEP]
+    G = gains
     if kind == FUZZY:
-        K = _blend(p, off, y0, y1, ints, floats, gains, s)
-    else:
-        K = gains[off : off + 12]
-    u1 = K[0] * i1 + K[1] * i2 + K[2] * e0 + K[3] * e1 + K[4] * e2 + K[5] * e3
-    u2 = K[6] * i1 + K[7] * i2 + K[8] * e0 + K[9] * e1 + K[10] * e2 + K[11] * e3
+        _blend(p, off, y0, y1, ints, floats, gains, s, K)
+        G = K
+        off = 0
+    u1 = (
+        G[off] * i1 + G[off + 1] * i2 + G[off + 2] * e0
+        + G[off + 3] * e1 + G[off + 4] * e2 + G[off + 5] * e3
+    )  # fmt: skip
+    u2 = (
+        G[off + 6] * i1 + G[off + 7] * i2 + G[off + 8] * e0
+        + G[off + 9] * e1 + G[off + 10] * e2 + G[off + 11] * e3
+    )  # fmt: skip
     return b1 - u1, b2 - u2
 
 
 @njit(**_JIT)
-def _blend(p, off, y0, y1, ints, floats, gains, s):
-    """(Σ_i h_i F_i) s (12 entries) at the measured angles shifted by the law's set point."""
+def _blend(p, off, y0, y1, ints, floats, gains, s, K):
+    """K = (Σ_i h_i F_i) s (12 entries) at the measured angles shifted by the law's set point."""
     count = ints[p, _I_PCOUNT]
     clip = ints[p, _I_CLIP] != 0
-    bd = floats[p, _F_BOUNDS : _F_BOUNDS + 8]
+    bd = _F_BOUNDS
     z0, z1, z2, z3 = premises(
         ints[p, _I_PKIND],
         count,
@@ -357,11 +462,13 @@ def _blend(p, off, y0, y1, ints, floats, gains, s):
         y0 - floats[p, _F_SHIFT],
         y1 - floats[p, _F_SHIFT + 1],
     )
-    w0 = _weight(z0, bd[0], bd[1], clip)
-    w1 = _weight(z1, bd[2], bd[3], clip) if count > 1 else 0.5
-    w2 = _weight(z2, bd[4], bd[5], clip) if count > 2 else 0.5
-    w3 = _weight(z3, bd[6], bd[7], clip) if count > 3 else 0.5
-    K = np.zeros(12)
+    f = floats
+    w0 = _weight(z0, f[p, bd], f[p, bd + 1], clip)
+    w1 = _weight(z1, f[p, bd + 2], f[p, bd + 3], clip) if count > 1 else 0.5
+    w2 = _weight(z2, f[p, bd + 4], f[p, bd + 5], clip) if count > 2 else 0.5
+    w3 = _weight(z3, f[p, bd + 6], f[p, bd + 7], clip) if count > 3 else 0.5
+    for m in range(12):
+        K[m] = 0.0
     for i in range(ints[p, _I_RULES]):
         h = _membership(i, count, w0, w1, w2, w3)
         g = off + 12 * i
@@ -369,7 +476,6 @@ def _blend(p, off, y0, y1, ints, floats, gains, s):
             K[m] += h * gains[g + m]
     for m in range(12):
         K[m] *= s
-    return K
 
 
 # --------------------------------------------------------------------------
@@ -383,7 +489,7 @@ def _advance(
     noise, period, lim, box, error_box,
     ints, floats, ff, gains, scale, part, local,
     state, iota, sse, peak, effort, corrective, left, saturated, stuck, diverged,
-    stop, keep, X, U, TF, ST,
+    stop, keep, X, U, TF, ST, fast,
 ):  # fmt: skip
     """Advance arm ``b`` from sample ``k0`` to ``k1``: the body of :func:`run`."""
     noisy = noise.shape[0] > 0
@@ -395,6 +501,7 @@ def _advance(
     p = part[b]
     j = local[b]
     s = scale[b]
+    K = np.empty(12)  # scratch for the blended gains
     x0, x1, x2, x3 = state[b, 0], state[b, 1], state[b, 2], state[b, 3]
     i1, i2 = iota[b, 0], iota[b, 1]
     for k in range(k0, k1):
@@ -406,7 +513,7 @@ def _advance(
             y2 = x2 + noise[k - k0, r, 2]
             y3 = x3 + noise[k - k0, r, 3]
         u1, u2 = control(
-            p, j, k, y0, y1, y2, y3, i1, i2, xd, ddq, ints, floats, ff, gains, s
+            p, j, k, y0, y1, y2, y3, i1, i2, xd, ddq, ints, floats, ff, gains, s, K
         )
         i1 = i1 + (y0 - xd[k, 0]) * dt
         i2 = i2 + (y1 - xd[k, 1]) * dt
@@ -443,9 +550,14 @@ def _advance(
         d2 = u2 - tau_d[k, 1]
         corrective[b] += (d1 * d1 + d2 * d2) * dt
         for sub in range(substeps):
-            x0, x1, x2, x3, tf1, tf2, st1, st2 = plant_step(
-                x0, x1, x2, x3, u1, u2, h, c7, f4
-            )
+            if fast:
+                x0, x1, x2, x3, tf1, tf2, st1, st2 = plant_step_fast(
+                    x0, x1, x2, x3, u1, u2, h, c7, f4
+                )
+            else:
+                x0, x1, x2, x3, tf1, tf2, st1, st2 = plant_step(
+                    x0, x1, x2, x3, u1, u2, h, c7, f4
+                )
             if sub == 0:
                 if st1 and st2:
                     stuck[b] += 1.0
@@ -469,7 +581,7 @@ def run(
     noise, period, lim, box, error_box,
     ints, floats, ff, gains, scale, part, local,
     state, iota, sse, peak, effort, corrective, left, saturated, stuck, diverged,
-    stop, keep, X, U, TF, ST,
+    stop, keep, X, U, TF, ST, fast,
 ):  # fmt: skip
     """Advance every arm from sample ``k0`` to ``k1`` (of ``n``), in place.
 
@@ -496,13 +608,15 @@ def run(
         putting it back on the reference.
     keep : bool
         Store x, u, τf and the stuck flags in X, U, TF, ST (n, B, ·).
+    fast : bool
+        :func:`plant_step_fast` instead of :func:`plant_step`.
     """
     for b in prange(state.shape[0]):
         _advance(
             b, k0, k1, n, dt, h, substeps, xd, ddq, tau_d, plant, noise, period,
             lim, box, error_box, ints, floats, ff, gains, scale, part, local,
             state, iota, sse, peak, effort, corrective, left, saturated, stuck,
-            diverged, stop, keep, X, U, TF, ST,
+            diverged, stop, keep, X, U, TF, ST, fast,
         )  # fmt: skip
 
 
@@ -513,7 +627,7 @@ def run_serial(
     noise, period, lim, box, error_box,
     ints, floats, ff, gains, scale, part, local,
     state, iota, sse, peak, effort, corrective, left, saturated, stuck, diverged,
-    stop, keep, X, U, TF, ST,
+    stop, keep, X, U, TF, ST, fast,
 ):  # fmt: skip
     """:func:`run` on one thread (a single arm, or a caller already parallel)."""
     for b in range(state.shape[0]):
@@ -521,7 +635,7 @@ def run_serial(
             b, k0, k1, n, dt, h, substeps, xd, ddq, tau_d, plant, noise, period,
             lim, box, error_box, ints, floats, ff, gains, scale, part, local,
             state, iota, sse, peak, effort, corrective, left, saturated, stuck,
-            diverged, stop, keep, X, U, TF, ST,
+            diverged, stop, keep, X, U, TF, ST, fast,
         )  # fmt: skip
 
 
@@ -771,12 +885,15 @@ def execute(
     error_region=None,
     stop: bool = False,
     keep: bool = False,
+    fast_trig: bool = False,
 ) -> Outcome:
     """Run ``law`` on the arms ``plant`` (B, 11) along the sampled reference ``ref``.
 
     ``noise`` is a :class:`tspaper.arm.simulate.SensorNoise` (drawn from its
     seeded stream, ``period`` rows per sample, in blocks of :data:`CHUNK`
-    samples). The loop itself is :func:`run`.
+    samples). The loop itself is :func:`run`. ``fast_trig`` takes the RK4
+    stage angles' sines by angle addition (:func:`plant_step_fast`): to
+    rounding the same, about 1e-12 relative after a run, and faster.
     """
     B = len(plant)
     if law.size != B:
@@ -809,7 +926,7 @@ def execute(
             _box(region), _box(error_region),
             law.ints, law.floats, law.ff, law.gains, law.scale, law.part, law.local,
             state, iota, sse, peak, effort, corrective, left, saturated, stuck,
-            diverged, stop, keep, X, U, TF, ST,
+            diverged, stop, keep, X, U, TF, ST, fast_trig,
         )  # fmt: skip
     traj = (X, U, TF, ST) if keep else (None,) * 4
     return Outcome(
