@@ -355,3 +355,18 @@ def test_the_fast_trigonometry_agrees_with_the_exact_step_to_rounding(setup):
     np.testing.assert_allclose(runs[1].x, runs[0].x, rtol=0, atol=1e-12)
     np.testing.assert_allclose(runs[1].sse, runs[0].sse, rtol=1e-12)
     assert np.array_equal(runs[1].stuck, runs[0].stuck)
+
+
+def test_the_two_gravity_premises_are_cos_q2_and_z11_of_the_measured_angle(rng):
+    prem = kernel.KernelPremises.gravity(P.coefficients, (0.0, 0.0), count=2)
+    for q1, q2 in rng.uniform(-np.pi, np.pi, (100, 2)):
+        z = kernel.premises(prem.kind, 2, np.array(prem.constants), q1, q2)
+        c = np.cos(q2)
+        assert z[:2] == (c, dynamics.inverse_mass_determinant(c, P.coefficients))
+
+
+def test_a_model_without_kernel_premises_runs_in_the_python_loop():
+    ts_paper = audit.standard_controllers(P)["ts_paper"]()
+    ref = SHORT.reference(np.arange(11) / 1000.0, P)
+    assert ts_paper.kernel_law(ref, 1e-3, 1) is None
+    assert np.isfinite(simulate.simulate(ts_paper, path=TINY).rmse["q1"])

@@ -1,14 +1,14 @@
-"""Many arms at once: the sampled-data tracking loop on numpy arrays over a batch.
+"""Many arms at once: the sampled-data tracking loop over a batch.
 
 :func:`simulate_batch` runs the loop of :func:`tspaper.arm.simulate.simulate`
 (controller at a fixed rate, zero-order hold, RK4 plant steps with Karnopp
-stick–slip friction between samples) for B arms in parallel. Each arm has
-its own parameters and friction (:class:`ArmBatch`); the controller sees the
-(B, 4) states and may carry one set of gains per arm. The RK4 step and the
-equations of motion are the very functions the single run uses
-(:func:`tspaper.arm.simulate.rk4_step`,
-:func:`tspaper.arm.dynamics.bias_and_mass`); only the friction has a
-vectorised twin, :func:`stribeck_batch`, tested against the scalar one.
+stick–slip friction between samples) for B arms. Each arm has its own
+parameters and friction (:class:`ArmBatch`); the controller may carry one
+set of gains per arm. A controller with a kernel law runs in the compiled
+kernel (:mod:`tspaper.arm.kernel`, the arms spread over numba's threads);
+any other runs in the numpy loop here, on (B, 4) arrays, with the RK4 step
+:func:`tspaper.arm.simulate.rk4_step` and :func:`stribeck_batch`, both
+tested bit for bit against the kernel's scalar functions.
 """
 
 from __future__ import annotations

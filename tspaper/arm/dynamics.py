@@ -244,9 +244,11 @@ def forward_dynamics(x: ArrayLike, tau: ArrayLike, params) -> NDArray:
 def bias_and_mass(q1, q2, dq1, dq2, coeffs, k1, k2, xp=MATH_BACKEND) -> tuple:
     """H = C(q, dq) dq + K dq + G(q) and the entries (m11, m12, m22) of M(q).
 
-    The one place where the equations of motion of eq. (2) are written out;
-    :func:`forward_dynamics`, :func:`inverse_dynamics` and the simulators
-    call it. It runs on floats (``xp = MATH_BACKEND``, the fast path of a
+    The equations of motion of eq. (2) as numpy and sympy see them;
+    :func:`forward_dynamics`, :func:`inverse_dynamics` and the numpy loop
+    of :mod:`tspaper.arm.batch` call it. The compiled simulators use the
+    scalar :func:`tspaper.arm.kernel.bias_from`, tested bit for bit against
+    it, and against the sympy derivation. It runs on floats (``xp = MATH_BACKEND``, the fast path of a
     single run) and on numpy arrays of any common shape
     (``xp = NUMPY_BACKEND``: a batch of arms, whose ``coeffs``, ``k1`` and
     ``k2`` may be arrays too).

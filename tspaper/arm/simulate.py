@@ -3,8 +3,11 @@
 :func:`regulate` integrates a continuous state feedback with an adaptive
 integrator (LMI chapter). :func:`simulate` runs a digital controller at a
 fixed rate with zero-order hold; between samples the plant, with Stribeck
-stick–slip friction, is integrated by fixed-step RK4. Controllers are in
-:mod:`tspaper.arm.controllers`, friction in :mod:`tspaper.arm.friction`.
+stick–slip friction, is integrated by fixed-step RK4. A controller with a
+kernel law runs in the compiled kernel (:mod:`tspaper.arm.kernel`), any
+other in the Python loop here, whose plant step is the kernel's.
+Controllers are in :mod:`tspaper.arm.controllers`, friction in
+:mod:`tspaper.arm.friction`.
 """
 
 from __future__ import annotations
@@ -219,11 +222,12 @@ def rk4_step(
 ) -> tuple:
     """One RK4 step of the arm with the torques held.
 
-    ``x = (q1, q2, dq1, dq2)`` holds floats (a single run) or arrays (a batch,
+    ``x = (q1, q2, dq1, dq2)`` holds floats or arrays (the numpy loop of
     :mod:`tspaper.arm.batch`); ``tau1, tau2`` are the torques net of dry
     friction; ``coeffs, k1, k2`` as in :func:`tspaper.arm.dynamics.bias_and_mass`;
     ``conf`` optionally the :func:`~tspaper.arm.dynamics.configuration_terms`
-    at the start. The single-run and the batched simulators share this function.
+    at the start. Equal bit for bit to :func:`tspaper.arm.kernel.rk4_step`
+    (tested).
     """
     f = dynamics.accelerations
     q1, q2, w1, w2 = x
@@ -289,7 +293,9 @@ def simulate(
     ----------
     controller : callable
         ``controller(k, x, ref, dt) -> u`` with a ``prepare(ref)`` method and
-        a ``name``; see :mod:`tspaper.arm.controllers`.
+        a ``name``; see :mod:`tspaper.arm.controllers`. If it has
+        ``kernel_law(ref, dt, size)`` (and that returns a law), the run is
+        the compiled kernel's.
     params : RobotParams
         The plant (controllers carry their own model).
     path : LPath
