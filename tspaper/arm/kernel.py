@@ -27,7 +27,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit, prange
+from numba import njit, prange, set_parallel_chunksize
 from numpy.typing import NDArray
 
 __all__ = [
@@ -859,6 +859,8 @@ class Outcome:
 
 #: Samples per call of :func:`run`: bounds the memory of the pre-drawn noise.
 CHUNK = 512
+#: Arms a thread takes at a time in :func:`run` (numba's parallel chunk size).
+ARMS_PER_TASK = 8
 
 
 def _box(region) -> NDArray:
@@ -917,17 +919,23 @@ def execute(
     ST = np.zeros(shape + (2,), bool)
     draw = None if noise is None else noise.blocks(period)
     quiet = np.zeros((0, 1, 4))
-    for k0 in range(0, n, CHUNK):
-        k1 = min(n, k0 + CHUNK)
-        (run if B > 1 else run_serial)(
-            k0, k1, n, dt, dt / substeps, substeps,
-            xd, ddq, tau_d, plant,
-            quiet if draw is None else draw(k1 - k0), period, lim,
-            _box(region), _box(error_region),
-            law.ints, law.floats, law.ff, law.gains, law.scale, law.part, law.local,
-            state, iota, sse, peak, effort, corrective, left, saturated, stuck,
-            diverged, stop, keep, X, U, TF, ST, fast_trig,
-        )  # fmt: skip
+    box, error_box = _box(region), _box(error_region)
+    # Arms handed out a few at a time: families of unequal cost (and a
+    # thread slowed by the machine's load) do not leave the other idle.
+    chunksize = set_parallel_chunksize(ARMS_PER_TASK)
+    try:
+        for k0 in range(0, n, CHUNK):
+            k1 = min(n, k0 + CHUNK)
+            (run if B > 1 else run_serial)(
+                k0, k1, n, dt, dt / substeps, substeps,
+                xd, ddq, tau_d, plant,
+                quiet if draw is None else draw(k1 - k0), period, lim, box, error_box,
+                law.ints, law.floats, law.ff, law.gains, law.scale, law.part, law.local,
+                state, iota, sse, peak, effort, corrective, left, saturated, stuck,
+                diverged, stop, keep, X, U, TF, ST, fast_trig,
+            )  # fmt: skip
+    finally:
+        set_parallel_chunksize(chunksize)
     traj = (X, U, TF, ST) if keep else (None,) * 4
     return Outcome(
         sse, peak, effort, corrective, left, saturated, stuck, diverged, *traj
