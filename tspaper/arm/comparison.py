@@ -13,12 +13,13 @@ in one batch (:class:`Stack`).
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from functools import cached_property, lru_cache
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..cache import cached
 from ..ts.region import Region
 from . import designs
 from .batch import ArmBatch, BatchResult, simulate_batch
@@ -61,6 +62,11 @@ __all__ = [
     "SENSOR_NOISE",
     "PLANT_STEP",
     "fair_summary",
+    "available_families",
+    "frontier_curve",
+    "frontier_error",
+    "FrontierRatio",
+    "frontier_ratio",
     "monte_carlo_summary",
     "operating_points",
     "ref_times",
@@ -107,6 +113,12 @@ class Setup:
         Friction of the nominal arm (the Monte Carlo draws its own).
     plant_step : float
         RK4 step of the plant (s), the same at every controller rate.
+    printed_pid : tuple of 3 floats, optional
+        Gains (k_P, k_I, k_D) of a given PID, in the sign convention of
+        :class:`~tspaper.arm.controllers.PID`: the family ``"pid"`` scales
+        them. The article's are passed in by
+        :func:`tspaper.paper.audit.comparison_setup`; without them the family
+        is left out.
     new : RegulatorDesign
         The certified regulator at the path start
         (:func:`~tspaper.arm.designs.path_design`).
@@ -120,6 +132,16 @@ class Setup:
     noise: SensorNoise | None = SENSOR_NOISE
     friction: Stribeck = DEFAULT_FRICTION
     plant_step: float = PLANT_STEP
+    printed_pid: tuple | None = None
+
+    def __getstate__(self) -> dict:
+        # The fields only: the designs cached on the instance are rebuilt on
+        # demand, and the disk cache keys a Setup by what it states.
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+    def __setstate__(self, state: dict) -> None:
+        for name, value in state.items():
+            object.__setattr__(self, name, value)
 
     @cached_property
     def new(self):
@@ -191,11 +213,14 @@ def _pid_family(compensation):
 
 
 def _printed_pid(setup: Setup, knob: NDArray):
-    from ..paper.audit import printed_pid
-
-    p = printed_pid(setup.params)
+    if setup.printed_pid is None:
+        raise ValueError(
+            "the family 'pid' scales given gains: set Setup.printed_pid "
+            "(tspaper.paper.audit.comparison_setup passes the article's)"
+        )
+    kp, ki, kd = (float(g) for g in setup.printed_pid)
     s = np.asarray(knob, float)[:, None]
-    return PID(s * p.kp, s * p.ki, s * p.kd, name="pid")
+    return PID(s * kp, s * ki, s * kd, name="pid")
 
 
 def _ct(setup: Setup, knob: NDArray):
@@ -232,6 +257,56 @@ def _ts(setup: Setup, knob: NDArray):
         clipped_memberships(d.model),
         name="ts",
         set_point=d.set_point,
+    )
+
+
+def _tracking(integral: bool, name: str):
+    def build(setup: Setup, knob: NDArray):
+        alphas = tuple(float(a) for a in np.atleast_1d(knob))
+        found = designs.tracking_error_designs(
+            setup.params, setup.path, alphas, integral
+        )
+        bad = {a: d for a, d in found.items() if isinstance(d, Exception)}
+        if bad:
+            raise ValueError(f"no certified {name} design at alpha = {sorted(bad)}")
+        gains = np.stack([found[a].F for a in alphas])
+        return PDCTracking(
+            setup.params, gains, clipped_memberships(found[alphas[0]].model), name=name
+        )
+
+    return build
+
+
+def _tracking_cost(setup: Setup, knob: NDArray):
+    omegas = tuple(float(w) for w in np.atleast_1d(knob))
+    found = designs.tracking_cost_designs(setup.params, setup.path, omegas)
+    bad = sorted(w for w, d in found.items() if isinstance(d, Exception))
+    if bad:
+        raise ValueError(f"no certified guaranteed-cost design at omega = {bad}")
+    gains = np.stack([found[w].F for w in omegas])
+    return PDCTracking(
+        setup.params, gains, clipped_memberships(found[omegas[0]].model), name="ts+I LQ"
+    )
+
+
+def _ct_pid(setup: Setup, knob: NDArray):
+    return ComputedTorque.with_pid(setup.params, np.asarray(knob, float)[:, None])
+
+
+@lru_cache(maxsize=64)
+def _lqi_gains(
+    params: RobotParams, path: LPath, omega: float
+) -> tuple[NDArray, NDArray]:
+    t = np.arange(int(round(path.duration / PLANT_STEP)) + 1) * PLANT_STEP
+    return designs.lqi_schedule(params, path.reference(t, params), omega, every=100)
+
+
+def _lqi(setup: Setup, knob: NDArray):
+    schedules = [
+        _lqi_gains(setup.params, setup.path, float(w)) for w in np.atleast_1d(knob)
+    ]
+    return LQRTracking(
+        setup.params, schedules[0][0], np.stack([g for _, g in schedules]), name="lqi"
     )
 
 
@@ -279,6 +354,10 @@ _SCALES = tuple(np.round(np.geomspace(0.25, 4.0, 9), 6))
 _BANDWIDTHS = tuple(np.round(np.geomspace(2.0, 128.0, 13), 6))
 #: Decay rates of the certified T-S family; each point is its own certified design.
 _ALPHAS = (0.2, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0)
+#: Decay rates of the tracking-error designs, up to the largest certified one
+#: (4 1/s with the integral, 32 1/s without; tests/test_arm_tracking.py).
+_TRACKING_ALPHAS_I = tuple(np.round(np.geomspace(0.2, 4.0, 9), 6))
+_TRACKING_ALPHAS = tuple(np.round(np.geomspace(0.2, 32.0, 12), 6))
 
 FAMILIES: dict[str, Family] = {
     f.name: f
@@ -321,6 +400,51 @@ FAMILIES: dict[str, Family] = {
             _BANDWIDTHS,
             None,
             _lqr,
+        ),
+        Family(
+            "ct+pid",
+            "computed torque + PID outer loop",
+            "M, C, K, G",
+            "bandwidth ω (rad/s)",
+            _BANDWIDTHS,
+            None,
+            _ct_pid,
+        ),
+        Family(
+            "lqi",
+            "gain-scheduled LQR + integral (LQI)",
+            "τ_d, G(q), linearisation",
+            "bandwidth ω (rad/s)",
+            _BANDWIDTHS,
+            None,
+            _lqi,
+        ),
+        Family(
+            "ts+I",
+            "T-S PDC + integral, certified on the tracking error",
+            "τ_d, G(q), T-S error model",
+            "decay rate α (1/s)",
+            _TRACKING_ALPHAS_I,
+            None,
+            _tracking(True, "ts+I"),
+        ),
+        Family(
+            "ts+I LQ",
+            "T-S PDC + integral, guaranteed cost, certified on the tracking error",
+            "τ_d, G(q), T-S error model",
+            "bandwidth ω (rad/s)",
+            designs.TRACKING_COST_OMEGAS,
+            None,
+            _tracking_cost,
+        ),
+        Family(
+            "ts-err",
+            "T-S PDC, certified on the tracking error, no integral",
+            "τ_d, G(q), T-S error model",
+            "decay rate α (1/s)",
+            _TRACKING_ALPHAS,
+            None,
+            _tracking(False, "ts-err"),
         ),
         Family(
             "ts",
@@ -500,12 +624,17 @@ def tile_arms(arms: ArmBatch, times: int) -> ArmBatch:
     )
 
 
+def available_families(setup: Setup) -> list[str]:
+    """Return the families the setup can build: all, but "pid" only with given gains."""
+    return [n for n in FAMILIES if n != "pid" or setup.printed_pid is not None]
+
+
 def frontiers(
     setup: Setup | None = None, families=None, **options
 ) -> dict[str, Frontier]:
     """Sweep every family's knob over its grid on the nominal arm (one stacked batch)."""
     setup = Setup() if setup is None else setup
-    names = list(FAMILIES) if families is None else list(families)
+    names = available_families(setup) if families is None else list(families)
     picks = {n: FAMILIES[n].grid for n in names}
     runs = run_families(setup, picks, **options)
     return {n: Frontier(n, np.asarray(picks[n], float), runs[n]) for n in names}
@@ -556,11 +685,13 @@ class FairComparison:
         return self.error(family) / self.error(REFERENCE_FAMILY)
 
 
+@cached
 def fair_comparison(setup: Setup | None = None, **options) -> FairComparison:
     """Frontiers of every family, and their operating points within the T-S design's effort.
 
     A family whose every swept point costs more than the budget operates at
-    its cheapest point (and is marked so by ``cost > level``).
+    its cheapest point (and is marked so by ``cost > level``). Computed once
+    per source version and setup (:func:`tspaper.cache.cached`).
     """
     setup = Setup() if setup is None else setup
     fronts = frontiers(setup, keep=True, **options)
@@ -684,6 +815,7 @@ def sample_arms(
     return ArmSample(ArmBatch.of(ps, fs), draws, ranges, seed)
 
 
+@cached
 def monte_carlo(
     setup: Setup,
     knob: Mapping[str, float],
@@ -696,6 +828,8 @@ def monte_carlo(
     same noise in every run. Each condition is one stacked batch
     (:func:`run_families`) whose arms the compiled kernel spreads over
     numba's threads (``NUMBA_NUM_THREADS``, by default one per core).
+    Computed once per source version and arguments
+    (:func:`tspaper.cache.cached`).
     """
     return {
         cond: run_families(
@@ -772,3 +906,162 @@ def monte_carlo_summary(
                 "saturated": float(np.mean(r.saturated)),
             }
     return out
+
+
+def frontier_curve(cost: ArrayLike, error: ArrayLike) -> tuple[NDArray, NDArray]:
+    """Return the Pareto points of (cost, error), sorted by cost: costs and errors.
+
+    Examples
+    --------
+    >>> c, e = frontier_curve([1, 2, 3, 4], [4, 2, 3, 1])
+    >>> c.tolist(), e.tolist()
+    ([1.0, 2.0, 4.0], [4.0, 2.0, 1.0])
+    """
+    c, e = np.asarray(cost, float), np.asarray(error, float)
+    keep = pareto_front(c, e)
+    return c[keep], e[keep]
+
+
+def frontier_error(cost: ArrayLike, error: ArrayLike, budgets: ArrayLike) -> NDArray:
+    """Return the frontier's error at each budget, interpolated in log–log.
+
+    The frontier is the least error the family reaches within a budget.
+    Between two Pareto points it is the straight line of log error against
+    log cost (a continuous knob between the swept values); beyond the most
+    expensive Pareto point it stays at that point's error, since a larger
+    budget may always be left unspent. Below the cheapest point it is not
+    defined (nan): nothing is extrapolated.
+
+    Parameters
+    ----------
+    cost, error : array_like (P,)
+        The swept points (dominated ones are dropped here).
+    budgets : array_like
+        Costs at which to read the frontier.
+
+    Examples
+    --------
+    >>> round(float(frontier_error([1.0, 100.0], [1.0, 0.01], 10.0)), 12)
+    0.1
+    """
+    c, e = frontier_curve(cost, error)
+    b = np.asarray(budgets, float)
+    out = np.full(b.shape, np.nan)
+    if len(c) == 0:
+        return out
+    inside = b >= c[0]
+    if len(c) == 1:
+        out[inside] = e[0]
+        return out
+    # np.interp holds the end values beyond the last point: the flat extension.
+    out[inside] = np.exp(np.interp(np.log(b[inside]), np.log(c), np.log(e)))
+    return out
+
+
+@dataclass(frozen=True)
+class FrontierRatio:
+    """The error of one family's frontier over another's, across a range of budgets.
+
+    Attributes
+    ----------
+    family, baseline : str
+    kind : str
+        The cost: ``"corrective_effort"``, ``"effort"`` or ``"peak_torque"``.
+    budgets : ndarray (K,)
+        Budgets, log-spaced over the range where both frontiers exist.
+    ratio : ndarray (K,)
+        family error / baseline error at each budget (below 1: the family
+        tracks better).
+    """
+
+    family: str
+    baseline: str
+    kind: str
+    budgets: NDArray
+    ratio: NDArray
+
+    @property
+    def low(self) -> float:
+        """Smallest budget of the range (nan if the frontiers do not overlap)."""
+        return float(self.budgets[0]) if len(self.budgets) else float("nan")
+
+    @property
+    def high(self) -> float:
+        """Largest budget of the range."""
+        return float(self.budgets[-1]) if len(self.budgets) else float("nan")
+
+    @property
+    def minimum(self) -> float:
+        """Smallest ratio over the range."""
+        return float(np.min(self.ratio)) if len(self.ratio) else float("nan")
+
+    @property
+    def median(self) -> float:
+        """Median ratio over the log-spaced budgets."""
+        return float(np.median(self.ratio)) if len(self.ratio) else float("nan")
+
+    @property
+    def maximum(self) -> float:
+        """Largest ratio over the range."""
+        return float(np.max(self.ratio)) if len(self.ratio) else float("nan")
+
+    def summary(self) -> dict:
+        """JSON-ready digest: the range of budgets and the min, median, max ratio."""
+        return {
+            "baseline": self.baseline,
+            "cost": self.kind,
+            "budget_range": [self.low, self.high],
+            "min": self.minimum,
+            "median": self.median,
+            "max": self.maximum,
+        }
+
+
+def frontier_ratio(
+    front: Frontier,
+    baseline: Frontier,
+    kind: str = "corrective_effort",
+    budgets: int = 41,
+    budget_range: tuple[float, float] | None = None,
+) -> FrontierRatio:
+    """Compare two frontiers over every budget where both are defined.
+
+    The ratio front error / baseline error is read at ``budgets`` budgets,
+    log-spaced over ``budget_range``, each frontier interpolated in log–log
+    (:func:`frontier_error`). The default range runs from the larger of the
+    two cheapest Pareto costs to the smaller of the two largest swept costs:
+    the budgets at which both families were actually tried. Budgets where
+    either frontier is not defined are dropped, so the range reported is
+    the one compared.
+
+    Raises
+    ------
+    ValueError
+        If ``budgets`` < 2 or the range is not positive and increasing.
+    """
+    if budgets < 2:
+        raise ValueError(f"need at least 2 budgets, got {budgets}")
+    ca, ea = frontier_curve(front.cost(kind), front.error)
+    cb, eb = frontier_curve(baseline.cost(kind), baseline.error)
+    if budget_range is None:
+        if len(ca) == 0 or len(cb) == 0:
+            lo, hi = np.nan, np.nan
+        else:
+            swept = [
+                c[np.isfinite(c)].max() for c in (front.cost(kind), baseline.cost(kind))
+            ]
+            lo, hi = max(ca[0], cb[0]), min(swept)
+    else:
+        lo, hi = (float(v) for v in budget_range)
+        if not 0 < lo < hi:
+            raise ValueError(f"budget range must be 0 < low < high, got {budget_range}")
+    if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo <= hi):
+        grid = np.empty(0)
+    elif lo == hi:
+        grid = np.array([lo])
+    else:
+        grid = np.geomspace(lo, hi, budgets)
+    ra = frontier_error(ca, ea, grid)
+    rb = frontier_error(cb, eb, grid)
+    ok = np.isfinite(ra) & np.isfinite(rb)
+    return FrontierRatio(front.family, baseline.family, kind, grid[ok], ra[ok] / rb[ok])

@@ -22,7 +22,7 @@ Otherwise (input bounds, ellipsoids) X ⪰ EPS_SCALED·I and strict blocks
 from __future__ import annotations
 
 import time as _time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -47,7 +47,9 @@ __all__ = [
     "design_pdc",
     "try_design",
     "max_decay_rate",
+    "DecayRateSearch",
     "constraint_blocks",
+    "FALLBACK_SOLVERS",
     "EPS",
     "EPS_SCALED",
     "MARGIN",
@@ -62,9 +64,18 @@ EPS_SCALED = 1e-5
 MARGIN = 1e-2
 #: Tolerance of non-strict blocks (bounds) in the re-check, relative to the block's size.
 BOUND_TOL = 1e-7
+#: Solvers tried, in order, after a numerical failure (those installed, other than
+#: the problem's own), and the options they run with.
+FALLBACK_SOLVERS = ("CLARABEL", "SCS")
+FALLBACK_OPTIONS = {
+    "SCS": {"eps_abs": 1e-9, "eps_rel": 1e-9, "max_iters": 100_000},
+    "CLARABEL": {},
+}
 #: Objectives: minimise tr X, minimise the input bound μ², maximise the ellipsoid
 #: (the largest s with X ⪰ s·diag(l²), l the limits of an InsideBox), or none.
-OBJECTIVES = ("trace", "input_bound", "ellipsoid", "feasibility")
+#: "l2_gain" minimises the γ of an L2Gain(gamma=None), "cost" the bound t of a
+#: GuaranteedCost(x0=...).
+OBJECTIVES = ("trace", "input_bound", "ellipsoid", "feasibility", "l2_gain", "cost")
 
 
 class InfeasibleLMI(RuntimeError):
@@ -99,6 +110,9 @@ class InfeasibleLMI(RuntimeError):
             f"{worst:.3g}). Hint: {hint}"
         )
 
+    def __reduce__(self):
+        return type(self), (self.status, self.violated, self.worst, self.hint)
+
 
 class LMINumericalError(RuntimeError):
     """The solver found no certified point, and infeasibility is not proven.
@@ -121,6 +135,9 @@ class LMINumericalError(RuntimeError):
             "another solver, rescale the model, or relax the constraints."
         )
 
+    def __reduce__(self):
+        return type(self), (self.status, self.reason, self.worst)
+
 
 class DecayRateUnbounded(RuntimeError):
     """The LMIs hold at the largest decay rate tried: no finite maximum was found.
@@ -140,6 +157,9 @@ class DecayRateUnbounded(RuntimeError):
             "the gains or the input (GainBound, InputBound) or the poles "
             "(DiskPoles) to make the maximum finite."
         )
+
+    def __reduce__(self):
+        return type(self), (self.alpha_max, self.design)
 
 
 @dataclass(frozen=True)
@@ -252,20 +272,59 @@ class PDCDesign:
         return None if mu2 is None else float(np.sqrt(max(float(mu2), 0.0)))
 
     @property
+    def l2_gain(self) -> float | None:
+        """The least γ of an L2Gain with ``gamma=None``; None without one."""
+        g = self.slack.get("l2_gain")
+        return None if g is None else float(g)
+
+    @property
+    def cost_bound(self) -> float | None:
+        """The bound t >= x0ᵀ X⁻¹ x0 of a GuaranteedCost with x0; None without."""
+        t = self.slack.get("cost")
+        return None if t is None else float(t)
+
+    @property
     def vertices(self) -> list[tuple[NDArray, NDArray]]:
         """The vertex systems as a list of pairs (A_i, B_i)."""
         return list(zip(self.A, self.B))
 
-    def gain(self, x: ArrayLike) -> NDArray:
-        """Blended gain Σ h_i(x) F_i, shape (..., m, n)."""
-        if self.model is None:
-            raise ValueError("this design has no model to compute memberships")
-        return np.tensordot(self.model.memberships(x), self.F, axes=(-1, 0))
+    def gain(self, x: ArrayLike, memberships: ArrayLike | None = None) -> NDArray:
+        """Blended gain Σ h_i F_i, shape (..., m, n).
 
-    def control(self, x: ArrayLike) -> NDArray:
-        """U = −Σ h_i(x) F_i x, with the memberships of ``model``."""
+        The memberships h are ``memberships`` (shape (..., r), on the
+        simplex) if given, else those of ``model`` at x.
+        """
+        if memberships is None:
+            if self.model is None:
+                raise ValueError(
+                    "this design has no model to compute memberships: pass "
+                    "memberships=h (shape (..., r)) or design from a SectorModel"
+                )
+            h = self.model.memberships(x)
+        else:
+            h = np.asarray(memberships, float)
+            if h.shape[-1:] != (self.rules,):
+                raise ValueError(
+                    f"memberships must have {self.rules} entries on the last "
+                    f"axis, got shape {h.shape}"
+                )
+            if np.any(h < -1e-12) or not np.allclose(h.sum(-1), 1.0, atol=1e-9):
+                raise ValueError("memberships must be non-negative and sum to 1")
+        return np.tensordot(h, self.F, axes=(-1, 0))
+
+    def control(self, x: ArrayLike, memberships: ArrayLike | None = None) -> NDArray:
+        """U = −Σ h_i F_i x, with the given memberships h or those of ``model``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> A = np.array([[0.0, 1.0], [2.0, 0.0]]); B = np.array([[0.0], [1.0]])
+        >>> d = design_pdc([(A, B), (A, 2 * B)], 0.5)
+        >>> d.control([0.1, 0.0], memberships=[0.5, 0.5]).shape
+        (1,)
+        """
         x = np.asarray(x, float)
-        return -np.einsum("...ij,...j->...i", self.gain(x), x)
+        return -np.einsum("...ij,...j->...i", self.gain(x, memberships), x)
 
     def control_law(self, memberships):
         """Return the PDC law x -> −Σ h_i(x) F_i x for a callable of memberships."""
@@ -306,8 +365,13 @@ def _check_inputs(
         raise ValueError("no vertex systems: give at least one (A_i, B_i)")
     n = m = None
     for i, pair in enumerate(vertices, start=1):
-        if len(pair) != 2:
-            raise ValueError(f"vertex {i}: expected a pair (A_i, B_i)")
+        if isinstance(pair, np.ndarray) or len(pair) != 2:
+            raise ValueError(
+                f"vertex {i}: expected a pair (A_i, B_i), got "
+                f"{'an array of shape ' + str(np.shape(pair)) if isinstance(pair, np.ndarray) else type(pair).__name__}"
+                "; for the stability of matrices A_i alone use "
+                "tspaper.ts.lmi.common_lyapunov([A1, A2, ...])"
+            )
         A, B = pair
         sa, sb = np.shape(A), np.shape(B)
         if len(sa) != 2 or sa[0] != sa[1]:
@@ -322,6 +386,8 @@ def _check_inputs(
                 f"({n}, {n}) and ({n}, {m}) as for vertex 1"
             )
         for name, mat in (("A", A), ("B", B)):
+            if not _is_expression(mat) and np.iscomplexobj(np.asarray(mat)):
+                raise ValueError(f"vertex {i}: {name} is complex; it must be real")
             if not _is_expression(mat) and not np.all(
                 np.isfinite(np.asarray(mat, float))
             ):
@@ -427,7 +493,25 @@ def constraint_blocks(ctx: object, uncertainty, constraints) -> tuple[dict, dict
     bounds = {}
     for c in constraints:
         (strict if c.strict else bounds).update(c.blocks(ctx))
+        bounds.update(c.bound_blocks(ctx))
     return strict, bounds
+
+
+def _check_gains(gains, r: int, m: int, n: int) -> NDArray | None:
+    """Return the given gains as an (r, m, n) float array, or None."""
+    if gains is None:
+        return None
+    F = np.asarray(gains)
+    if np.iscomplexobj(F):
+        raise ValueError("gains must be real")
+    F = np.asarray(F, float)
+    if F.shape != (r, m, n):
+        raise ValueError(
+            f"gains must have shape ({r}, {m}, {n}) (r, m, n), got {F.shape}"
+        )
+    if not np.all(np.isfinite(F)):
+        raise ValueError("gains have a non-finite entry (NaN or inf)")
+    return F
 
 
 def _product_memberships(model, r: int) -> bool:
@@ -476,9 +560,13 @@ class PDCProblem:
     shape : sequence of float, optional
         Semi-axes l of the ellipsoid diag(l²) that objective "ellipsoid"
         scales up; by default the InsideBox limits.
-    solver_options : dict, optional
+    solver_options : mapping, optional
         Options passed to the solver at every solve (those given to
         :meth:`solve` override them).
+    gains : array_like (r, m, n), optional
+        Given PDC gains F_j: M_j = F_j X is then fixed by X, and the
+        problem is an analysis of the closed loop (see
+        :func:`tspaper.ts.lmi.analysis.common_lyapunov`).
 
     A relaxation of :data:`tspaper.ts.lmi.relaxations.PRODUCT_RELAXATIONS`
     needs a :class:`~tspaper.ts.sector.SectorModel`, whose memberships are
@@ -498,7 +586,8 @@ class PDCProblem:
         solver: str = "CLARABEL",
         margin: float | None = None,
         shape: Sequence[float] | None = None,
-        solver_options: dict | None = None,
+        solver_options: Mapping[str, Any] | None = None,
+        gains: ArrayLike | None = None,
     ):
         import cvxpy as cp
 
@@ -552,6 +641,7 @@ class PDCProblem:
             )
 
         r = len(vertices)
+        self.gains = _check_gains(gains, r, m, n)
         self.decay = cp.Parameter(nonneg=True, name="decay")
         numeric = not any(_is_expression(a) for pair in self.vertices for a in pair)
         self.ops = AffineOps() if numeric else CvxpyOps()
@@ -589,6 +679,15 @@ class PDCProblem:
             goal = cp.Minimize(cp.trace(X))
         elif objective == "input_bound":
             goal = cp.Minimize(cp.sum(expr(ctx.scalars["mu2"])))
+        elif objective in ("l2_gain", "cost"):
+            if objective not in ctx.scalars:
+                need = (
+                    "an L2Gain(gamma=None)"
+                    if objective == "l2_gain"
+                    else "a GuaranteedCost with x0"
+                )
+                raise ValueError(f"objective {objective!r} needs {need} constraint")
+            goal = cp.Minimize(cp.sum(expr(ctx.scalars[objective])))
         elif objective == "ellipsoid":
             # Largest copy of the box-shaped ellipsoid diag(l²) inside E: X ⪰ s·diag(l²).
             box = next(c for c in self.constraints if isinstance(c, InsideBox))
@@ -610,7 +709,11 @@ class PDCProblem:
         if numeric:
             ops = self.ops
             X = ops.variable("X", (n, n), symmetric=True)
-            M = [ops.variable(f"M{i + 1}", (m, n)) for i in range(r)]
+            M = (
+                [ops.variable(f"M{i + 1}", (m, n)) for i in range(r)]
+                if self.gains is None
+                else [Fi @ X for Fi in self.gains]
+            )
             g = None
             if q:
                 g = ops.variable(
@@ -623,7 +726,11 @@ class PDCProblem:
             )
             return Vars(X, M, gamma, ops.decay_ref), g
         X = cp.Variable((n, n), symmetric=True, name="X")
-        M = [cp.Variable((m, n), name=f"M{i + 1}") for i in range(r)]
+        M = (
+            [cp.Variable((m, n), name=f"M{i + 1}") for i in range(r)]
+            if self.gains is None
+            else [Fi @ X for Fi in self.gains]
+        )
         g = None
         if q:
             g = cp.Variable(
@@ -666,20 +773,42 @@ class PDCProblem:
             np.array([num(B) for _, B in self.vertices]),
         )
 
-    def _run(self, alpha: float, solver_options: dict) -> tuple[str, float]:
+    def _run(
+        self, alpha: float, solver_options: dict, solver: str | None = None
+    ) -> tuple[str, float]:
+        """Solve once at ``alpha``; a cold start unless the options ask otherwise.
+
+        The solver is set up afresh at every call (``warm_start=False``), so
+        that the outcome depends on the parameters only, never on what this
+        problem solved before (Clarabel reuses its factorisation and scaling
+        on a warm start).
+        """
         import cvxpy as cp
 
         if alpha < 0 or not np.isfinite(alpha):
             raise ValueError(f"alpha must be finite and non-negative, got {alpha}")
         self.decay.value = self._decay_value(alpha)
-        options = {**self.solver_options, **solver_options}
+        solver = self.solver if solver is None else solver
+        if solver == self.solver:
+            options = {**self.solver_options, **solver_options}
+        else:
+            options = dict(FALLBACK_OPTIONS.get(solver, {}))
+        options.setdefault("warm_start", False)
         t0 = _time.perf_counter()
         try:
-            self.problem.solve(solver=self.solver, **options)
+            self.problem.solve(solver=solver, **options)
             status = self.problem.status
         except cp.error.SolverError as err:
             status = f"solver_error: {err}"
         return status, _time.perf_counter() - t0
+
+    @property
+    def fallback_solvers(self) -> tuple[str, ...]:
+        """Installed solvers tried, in order, after a numerical failure of ``solver``."""
+        import cvxpy as cp
+
+        installed = set(cp.installed_solvers())
+        return tuple(s for s in FALLBACK_SOLVERS if s != self.solver and s in installed)
 
     def _extract(self, alpha, status, elapsed) -> PDCDesign:
         from .verify import verify
@@ -687,10 +816,14 @@ class PDCProblem:
         A, B = self._numeric_vertices()
         X = np.asarray(self.vars.X.value, float)
         X = (X + X.T) / 2
-        M = np.array([np.asarray(Mi.value, float) for Mi in self.vars.M])
-        F = np.linalg.solve(X, M.transpose(0, 2, 1)).transpose(
-            0, 2, 1
-        )  # M X⁻¹, X symmetric
+        if self.gains is None:
+            M = np.array([np.asarray(Mi.value, float) for Mi in self.vars.M])
+            F = np.linalg.solve(X, M.transpose(0, 2, 1)).transpose(
+                0, 2, 1
+            )  # M X⁻¹, X symmetric
+        else:
+            F = self.gains.copy()
+            M = F @ X
         if self._gamma_var is None:
             gamma = np.zeros(0)
         else:
@@ -730,9 +863,13 @@ class PDCProblem:
         *,
         diagnose: bool = True,
         values: dict | None = None,
-        **solver_options,
+        fallback: bool = False,
+        solver_options: Mapping[str, Any] | None = None,
     ) -> PDCDesign:
         """Solve at decay rate ``alpha`` and return the verified design.
+
+        Every solve starts cold, so the outcome does not depend on what the
+        problem solved before.
 
         Parameters
         ----------
@@ -742,10 +879,20 @@ class PDCProblem:
             numerical failure and to name the violated blocks.
         values : dict, optional
             Values of the user parameters, by name.
+        fallback : bool
+            After a numerical failure (not a certificate of infeasibility),
+            solve again with each solver of :attr:`fallback_solvers` before
+            giving up; ``design.status`` then names the solver that
+            certified.
+        solver_options : mapping, optional
+            Options for this solve's solver, over those of the problem.
 
         Raises
         ------
         InfeasibleLMI, LMINumericalError
+        TypeError
+            An unknown keyword argument (solver options go in
+            ``solver_options``).
         """
         known = self.parameters
         for name, v in (values or {}).items():
@@ -755,20 +902,30 @@ class PDCProblem:
                     f"{sorted(known) or 'none'}"
                 )
             known[name].value = v
-        status, elapsed = self._run(alpha, solver_options)
-        if status in ("optimal", "optimal_inaccurate"):
-            design = self._extract(alpha, status, elapsed)
-            if design.report.certified:
-                return design
-            name, lam = design.report.worst
-            reason = (
-                f"the solver's point fails the numpy re-check (block {name!r}: "
-                f"largest eigenvalue {lam:.3g})"
-            )
-        elif status.startswith("solver_error"):
-            reason = "the solver stopped with an error"
-        else:
-            reason = f"the solver returned {status!r}"
+        solver_options = dict(solver_options or {})
+        solvers = (self.solver,) + (self.fallback_solvers if fallback else ())
+        attempts = []
+        for solver in solvers:
+            status, elapsed = self._run(alpha, solver_options, solver)
+            attempts.append(solver if solver == self.solver else f"{solver}")
+            if status in ("optimal", "optimal_inaccurate"):
+                tag = status if solver == self.solver else f"{status} ({solver})"
+                design = self._extract(alpha, tag, elapsed)
+                if design.report.certified:
+                    return design
+                name, lam = design.report.worst
+                reason = (
+                    f"the solver's point fails the numpy re-check (block {name!r}: "
+                    f"largest eigenvalue {lam:.3g})"
+                )
+            elif status.startswith("solver_error"):
+                reason = "the solver stopped with an error"
+            else:
+                reason = f"the solver returned {status!r}"
+            if status == "infeasible":
+                break
+        if len(attempts) > 1:
+            reason += f" (solvers tried: {', '.join(attempts)})"
         if status == "infeasible" and not diagnose:
             raise InfeasibleLMI(
                 status, [], float("nan"), "not diagnosed (diagnose=False)"
@@ -818,13 +975,20 @@ class PDCProblem:
         *,
         diagnose: bool = False,
         values: dict | None = None,
-        **solver_options,
+        fallback: bool = False,
+        solver_options: Mapping[str, Any] | None = None,
     ) -> Outcome:
         """As :meth:`solve`, but return an :class:`Outcome` instead of raising."""
         try:
             return Outcome(
                 "certified",
-                self.solve(alpha, diagnose=diagnose, values=values, **solver_options),
+                self.solve(
+                    alpha,
+                    diagnose=diagnose,
+                    values=values,
+                    fallback=fallback,
+                    solver_options=solver_options,
+                ),
             )
         except InfeasibleLMI as err:
             return Outcome("infeasible", None, err)
@@ -872,6 +1036,7 @@ def _problem(system, kwargs) -> tuple[PDCProblem, dict]:
         "margin",
         "shape",
         "solver_options",
+        "gains",
     )
     opts = {k: kwargs.pop(k) for k in keys if k in kwargs}
     gain_bound = kwargs.pop("gain_bound", None)
@@ -939,20 +1104,53 @@ def try_design(system, alpha: float = 0.0, **kwargs) -> Outcome:
     return prob.try_solve(alpha, **rest)
 
 
+@dataclass(frozen=True)
+class DecayRateSearch:
+    """Result of :func:`max_decay_rate`; unpacks as ``design, history``.
+
+    Attributes
+    ----------
+    design : PDCDesign
+        The certified design at the largest α found.
+    history : list of (alpha, status)
+        Every trial in order, with its outcome after the retries.
+    rescued : tuple of float
+        Trial α at which the first solve failed numerically and a retry
+        (another solver) certified.
+    failed : tuple of float
+        Trial α that stayed numerical failures after every retry; each was
+        counted as "not certified", so the bracket is proven only where
+        this is empty.
+    """
+
+    design: PDCDesign
+    history: list
+    rescued: tuple = ()
+    failed: tuple = ()
+
+    @property
+    def alpha(self) -> float:
+        """The largest certified decay rate found."""
+        return self.design.alpha
+
+    def __iter__(self):
+        return iter((self.design, self.history))
+
+
 def max_decay_rate(
     system, *, alpha_max: float = 100.0, tol: float = 1e-3, **kwargs
-) -> tuple[PDCDesign, list[tuple[float, str]]]:
+) -> DecayRateSearch:
     """Largest certified decay rate, by bisection on α (compiled once).
 
-    A numerical failure at a trial α counts as "not certified" when the
-    bracket is narrowed, so the result is the largest α *certified*, not a
-    proven supremum; ``history`` records every outcome.
+    Each trial starts cold; a numerical failure is retried with the other
+    installed solvers (:attr:`PDCProblem.fallback_solvers`) before it
+    counts as "not certified". The result is the largest α *certified*;
+    it brackets the supremum of the conditions when ``failed`` is empty.
 
     Returns
     -------
-    design : PDCDesign
-        The certified design at the largest α found.
-    history : list of (alpha, outcome status)
+    DecayRateSearch
+        ``design, history = max_decay_rate(...)`` still works.
 
     Raises
     ------
@@ -962,11 +1160,17 @@ def max_decay_rate(
         If ``alpha_max`` itself is certified.
     """
     prob, rest = _problem(system, dict(kwargs))
-    history = []
+    rest.setdefault("fallback", True)
+    attempt_kw = {k: v for k, v in rest.items() if k != "diagnose"}
+    history, rescued, failed = [], [], []
 
     def attempt(a):
-        out = prob.try_solve(a, **rest)
+        out = prob.try_solve(a, **attempt_kw)
         history.append((a, out.status))
+        if out.certified and "(" in out.design.status:
+            rescued.append(a)
+        if out.status == "numerical failure":
+            failed.append(a)
         return out.design
 
     best = attempt(0.0)
@@ -983,4 +1187,4 @@ def max_decay_rate(
             hi = mid
         else:
             lo, best = mid, d
-    return best, history
+    return DecayRateSearch(best, history, tuple(rescued), tuple(failed))
