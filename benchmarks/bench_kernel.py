@@ -30,9 +30,12 @@ from tspaper.arm import PAPER_PARAMS as P
 from tspaper.arm import batch, simulate
 from tspaper.arm import comparison as cmp
 from tspaper.arm.trajectory import LPath
+from tspaper.paper import audit
 
 warnings.filterwarnings("ignore", message="Solution may be inaccurate")
 
+#: Operating points (the comparison chapter's); other families at their
+#: fixed value or the middle of their grid.
 KNOB = {
     "pid": 1.0,
     "pid+G": 22.6,
@@ -49,6 +52,7 @@ t0 = time.perf_counter()
 import numpy as np
 from tspaper.arm import PAPER_PARAMS as P, batch, controllers, kernel
 from tspaper.arm.trajectory import LPath
+from tspaper.paper import audit
 t1 = time.perf_counter()
 pid = controllers.PID(50.0, 1.0, 5.0, params=P, compensation="feedforward")
 path = LPath(t_rest=0.01, t_segment=0.01)
@@ -89,7 +93,7 @@ def _load_times() -> list[tuple[float, float]]:
 
 
 def main(n_arms: int = 1000, old_arms: int = 0) -> None:
-    setup = cmp.Setup(P)
+    setup = audit.comparison_setup(P)
     ten = LPath(t_rest=4 / 3, t_segment=3.0)  # a 10 s version of the path
     sample = cmp.sample_arms(n_arms)
     old_sample = cmp.sample_arms(max(old_arms, 1))
@@ -105,7 +109,8 @@ def main(n_arms: int = 1000, old_arms: int = 0) -> None:
         f"{f'{n_arms} arms kernel':>17s} {f'{old_arms} arms: numpy':>16s} "
         f"{'kernel':>8s} {'ratio':>6s}"
     )
-    for name, knob in KNOB.items():
+    for name, fam in cmp.FAMILIES.items():
+        knob = KNOB.get(name, fam.fixed or fam.grid[len(fam.grid) // 2])
 
         def make():
             return cmp.FAMILIES[name].build(setup, np.array([knob]))
@@ -131,7 +136,10 @@ def main(n_arms: int = 1000, old_arms: int = 0) -> None:
             f"{name:8s} {t_one * 1e3:11.1f} ms {t_loop:10.2f} s {t_loop / t_one:6.0f} "
             f"{t_batch:15.2f} s {old}"
         )
-    knobs = dict(KNOB)
+    knobs = {
+        n: KNOB.get(n, f.fixed or f.grid[len(f.grid) // 2])
+        for n, f in cmp.FAMILIES.items()
+    }
     t0 = time.perf_counter()
     cmp.run_families(
         setup, knobs, sample.arms, rate=1000.0, torque_limit=setup.torque_limit

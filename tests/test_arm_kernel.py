@@ -26,7 +26,15 @@ pytestmark = pytest.mark.filterwarnings("ignore:Solution may be inaccurate:UserW
 SHORT = LPath(t_rest=0.1, t_segment=0.3)  # 1.0 s: rests, stick and slip included
 TINY = LPath(t_rest=0.02, t_segment=0.04)  # for the run without the compiler
 NOISE = simulate.SensorNoise(sigma=(1e-4, 1e-4, 1e-2, 1e-2), seed=3)
-EXACT = {"pid", "pid+G", "pid+FF", "ct", "lqr"}  # the same operations in order
+EXACT = {
+    "pid",
+    "pid+G",
+    "pid+FF",
+    "ct",
+    "lqr",
+    "ct+pid",
+    "lqi",
+}  # the same operations in order
 
 
 class Plain:
@@ -45,7 +53,7 @@ class Plain:
 
 @pytest.fixture(scope="module")
 def setup():
-    return cmp.Setup(path=SHORT)
+    return audit.comparison_setup(P, path=SHORT)
 
 
 def _c7(p):
@@ -158,13 +166,25 @@ def _run_both(controller_of, arms, **options):
     return a, b
 
 
+def _build(fam, setup, knob):
+    """Build the family on the short path's setup, or designed on the full path.
+
+    Some designs need the slower full path (its feedforward fits the torque
+    limits); their gains then run on the short path.
+    """
+    try:
+        return fam.build(setup, knob)
+    except ValueError:
+        return fam.build(audit.comparison_setup(P), knob)
+
+
 @pytest.mark.parametrize("family", list(cmp.FAMILIES))
 def test_every_family_in_the_kernel_equals_the_numpy_loop(family, setup):
     fam = cmp.FAMILIES[family]
     knob = np.array(fam.grid[:2])
     arms = batch.ArmBatch.of(P, DEFAULT_FRICTION, size=2)
     a, b = _run_both(
-        lambda: fam.build(setup, knob),
+        lambda: _build(fam, setup, knob),
         arms,
         path=SHORT,
         substeps=2,
@@ -296,7 +316,7 @@ from tspaper.arm.trajectory import LPath
 from tspaper.paper import audit
 assert not hasattr(kernel.run, "py_func"), "the compiler is on"
 path = LPath(t_rest=0.02, t_segment=0.04)
-setup = cmp.Setup(path=path)
+setup = audit.comparison_setup(P, path=path)
 out = {}
 for name in ("pid+FF", "ct", "lqr", "ts-old"):
     c = cmp.FAMILIES[name].build(setup, np.array([cmp.FAMILIES[name].grid[3]] * 2))
@@ -314,7 +334,7 @@ def test_the_kernel_runs_unchanged_without_the_compiler():
         timeout=600, check=True,
     )  # fmt: skip
     plain = json.loads(done.stdout.strip().splitlines()[-1])
-    setup = cmp.Setup(path=TINY)
+    setup = audit.comparison_setup(P, path=TINY)
     for name, rmse in plain.items():
         c = cmp.FAMILIES[name].build(setup, np.array([cmp.FAMILIES[name].grid[3]] * 2))
         r = batch.simulate_batch(
