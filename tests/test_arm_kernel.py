@@ -26,7 +26,15 @@ pytestmark = pytest.mark.filterwarnings("ignore:Solution may be inaccurate:UserW
 SHORT = LPath(t_rest=0.1, t_segment=0.3)  # 1.0 s: rests, stick and slip included
 TINY = LPath(t_rest=0.02, t_segment=0.04)  # for the run without the compiler
 NOISE = simulate.SensorNoise(sigma=(1e-4, 1e-4, 1e-2, 1e-2), seed=3)
-EXACT = {"pid", "pid+G", "pid+FF", "ct", "lqr"}  # the same operations in order
+EXACT = {
+    "pid",
+    "pid+G",
+    "pid+FF",
+    "ct",
+    "lqr",
+    "ct+pid",
+    "lqi",
+}  # the same operations in order
 
 
 class Plain:
@@ -45,7 +53,7 @@ class Plain:
 
 @pytest.fixture(scope="module")
 def setup():
-    return cmp.Setup(path=SHORT)
+    return audit.comparison_setup(P, path=SHORT)
 
 
 def _c7(p):
@@ -145,12 +153,9 @@ def test_kernel_memberships_equal_the_models_memberships(name, rng):
         x = x[np.all(np.abs(model.premises(x)) < 1e6, 1)]
     h = controllers.Memberships(model, clip)(x - (0 if shift is None else shift))
     want = np.einsum("br,rk->bk", h, F.reshape(len(F), -1))
-    got = np.array(
-        [
-            kernel._blend(0, 0, xi[0], xi[1], law.ints, law.floats, law.gains, 1.0)
-            for xi in x
-        ]
-    )
+    got = np.empty((len(x), 12))
+    for xi, row in zip(x, got):
+        kernel._blend(0, 0, xi[0], xi[1], law.ints, law.floats, law.gains, 1.0, row)
     # 1e-12: the sum over the rules runs in another order than einsum's.
     np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12)
 
@@ -161,13 +166,25 @@ def _run_both(controller_of, arms, **options):
     return a, b
 
 
+def _build(fam, setup, knob):
+    """Build the family on the short path's setup, or designed on the full path.
+
+    Some designs need the slower full path (its feedforward fits the torque
+    limits); their gains then run on the short path.
+    """
+    try:
+        return fam.build(setup, knob)
+    except ValueError:
+        return fam.build(audit.comparison_setup(P), knob)
+
+
 @pytest.mark.parametrize("family", list(cmp.FAMILIES))
 def test_every_family_in_the_kernel_equals_the_numpy_loop(family, setup):
     fam = cmp.FAMILIES[family]
     knob = np.array(fam.grid[:2])
     arms = batch.ArmBatch.of(P, DEFAULT_FRICTION, size=2)
     a, b = _run_both(
-        lambda: fam.build(setup, knob),
+        lambda: _build(fam, setup, knob),
         arms,
         path=SHORT,
         substeps=2,
@@ -299,7 +316,7 @@ from tspaper.arm.trajectory import LPath
 from tspaper.paper import audit
 assert not hasattr(kernel.run, "py_func"), "the compiler is on"
 path = LPath(t_rest=0.02, t_segment=0.04)
-setup = cmp.Setup(path=path)
+setup = audit.comparison_setup(P, path=path)
 out = {}
 for name in ("pid+FF", "ct", "lqr", "ts-old"):
     c = cmp.FAMILIES[name].build(setup, np.array([cmp.FAMILIES[name].grid[3]] * 2))
@@ -317,7 +334,7 @@ def test_the_kernel_runs_unchanged_without_the_compiler():
         timeout=600, check=True,
     )  # fmt: skip
     plain = json.loads(done.stdout.strip().splitlines()[-1])
-    setup = cmp.Setup(path=TINY)
+    setup = audit.comparison_setup(P, path=TINY)
     for name, rmse in plain.items():
         c = cmp.FAMILIES[name].build(setup, np.array([cmp.FAMILIES[name].grid[3]] * 2))
         r = batch.simulate_batch(
@@ -327,3 +344,49 @@ def test_the_kernel_runs_unchanged_without_the_compiler():
         # The same IEEE operations compiled or interpreted: equal (JSON keeps
         # every digit of a float).
         assert r.rmse.tolist() == rmse, name
+
+
+def test_the_fast_trigonometry_agrees_with_the_exact_step_to_rounding(setup):
+    c = cmp.FAMILIES["pid+FF"].build(setup, np.array([22.6]))
+    ref = SHORT.reference(np.arange(1001) / 1000.0, P)
+    tau_d = dynamics.inverse_dynamics(ref.q, ref.dq, ref.ddq, P)
+    sample = cmp.sample_arms(8, seed=4).arms
+    plant = kernel.plant_rows(
+        sample.coeffs, sample.k1, sample.k2,
+        (sample.tau_s, sample.tau_c, sample.v_s, sample.v_stick),
+    )  # fmt: skip
+    runs = [
+        kernel.execute(
+            c.kernel_law(ref, 1e-3, 8),
+            plant,
+            ref,
+            tau_d,
+            dt=1e-3,
+            substeps=2,
+            noise=NOISE,
+            period=8,
+            fast_trig=fast,
+            keep=True,
+        )  # fmt: skip
+        for fast in (False, True)
+    ]
+    # Angle addition and short series instead of libm: rounding-level
+    # differences, kept below 1e-12 by the stable closed loop.
+    np.testing.assert_allclose(runs[1].x, runs[0].x, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(runs[1].sse, runs[0].sse, rtol=1e-12)
+    assert np.array_equal(runs[1].stuck, runs[0].stuck)
+
+
+def test_the_two_gravity_premises_are_cos_q2_and_z11_of_the_measured_angle(rng):
+    prem = kernel.KernelPremises.gravity(P.coefficients, (0.0, 0.0), count=2)
+    for q1, q2 in rng.uniform(-np.pi, np.pi, (100, 2)):
+        z = kernel.premises(prem.kind, 2, np.array(prem.constants), q1, q2)
+        c = np.cos(q2)
+        assert z[:2] == (c, dynamics.inverse_mass_determinant(c, P.coefficients))
+
+
+def test_a_model_without_kernel_premises_runs_in_the_python_loop():
+    ts_paper = audit.standard_controllers(P)["ts_paper"]()
+    ref = SHORT.reference(np.arange(11) / 1000.0, P)
+    assert ts_paper.kernel_law(ref, 1e-3, 1) is None
+    assert np.isfinite(simulate.simulate(ts_paper, path=TINY).rmse["q1"])

@@ -76,6 +76,7 @@ def test_compute_reads_a_claim_the_chapter_computed_instead_of_recomputing(
     tmp_path, monkeypatch
 ):
     monkeypatch.setenv("TSPAPER_CACHE_DIR", str(tmp_path))
+    monkeypatch.delenv("TSPAPER_CACHE", raising=False)
     calls = []
 
     @claims.claim("cache_probe")
