@@ -38,6 +38,11 @@ sphinx:
     # {glue:table}: glued DataFrames numbered as tables, not as figures.
     tspaper_tables: book/_ext
     api_reference: book/_ext
+    # No "Next" into the API part, a link to the next chapter at the end of
+    # each chapter, the status table in reading order with text marks.
+    tspaper_navigation: book/_ext
+    # The figure style of tspaper.arm.plotting (STYLE) in every chapter.
+    tspaper_figures: book/_ext
   # The API reference (book/api.md): autosummary writes one page per module,
   # class and function into book/_autosummary/ (git-ignored) when the build
   # starts; book/_ext/api_reference.py keeps them across builds and renews
@@ -80,6 +85,9 @@ sphinx:
     math_numfig: true
     math_eqref_format: "Eq. {number}"
     bibtex_reference_style: author_year
+    # Numbered entries in the bibliography: the "alpha" labels garble an
+    # entry whose authors are not legible.
+    bibtex_default_style: plain
     html_show_copyright: false
     # autosummary links its generated pages with toctree nodes, which
     # sphinx-external-toc reports (the chapters themselves have none).

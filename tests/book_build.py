@@ -19,9 +19,35 @@ ROOT = Path(__file__).resolve().parents[1]
 BOOK = ROOT / "book"
 
 
+def _toc() -> dict:
+    return yaml.safe_load((ROOT / "_toc.yml").read_text())
+
+
+def parts() -> list[tuple[str | None, list[str]]]:
+    """The parts of ``_toc.yml`` as (caption, files); one untitled part without parts."""
+    toc = _toc()
+    if "parts" in toc:
+        return [
+            (p.get("caption"), [e["file"] for e in p.get("chapters", [])])
+            for p in toc["parts"]
+        ]
+    return [(None, [e["file"] for e in toc.get("chapters", [])])]
+
+
+#: The caption of the API reference's part of the table of contents.
+API_PART = "API reference"
+
+
 def chapters() -> list[str]:
-    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
-    return [toc["root"]] + [entry["file"] for entry in toc.get("chapters", [])]
+    """Every page of the table of contents, the root first, in reading order."""
+    return [_toc()["root"]] + [f for _, files in parts() for f in files]
+
+
+def reading_path() -> list[str]:
+    """The pages a reader walks with "Next": everything but the API part."""
+    return [_toc()["root"]] + [
+        f for caption, files in parts() if caption != API_PART for f in files
+    ]
 
 
 @dataclass

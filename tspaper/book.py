@@ -1,15 +1,36 @@
-"""Glue helpers for the book's chapters (needs myst-nb, imported lazily).
+"""Display helpers for the book's chapters: glue, typeset numbers, tables.
 
-Numbers in the prose are glued from the computation, never typed by hand.
+Numbers in the prose are glued from the computation, never typed by hand
+(:func:`glue`, :func:`typeset`); every table goes through one formatter
+(:func:`book_table`), and the Monte Carlo statistics make one table
+(:func:`monte_carlo_table`). myst-nb and pandas are imported lazily.
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-__all__ = ["glue", "broken_latex"]
+__all__ = [
+    "glue",
+    "typeset",
+    "book_table",
+    "BookTable",
+    "monte_carlo_table",
+    "MC_STATISTICS",
+    "ZERO",
+    "broken_latex",
+]
+
+#: Below this magnitude a table value or a typeset number is shown as 0:
+#: differences of floating-point round-off (1e-15) are not results.
+ZERO = 1e-12
+
+_SUPERSCRIPT = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
 
 
 def glue(name: str, value: Any) -> None:
@@ -23,6 +44,270 @@ def glue(name: str, value: Any) -> None:
     if isinstance(value, np.generic):
         value = value.item()
     _glue(name, value, display=False)
+
+
+def typeset(
+    value: float,
+    digits: int = 3,
+    *,
+    zero: float = ZERO,
+    fixed: tuple[float, float] = (1e-3, 1e4),
+) -> str:
+    """Return ``value`` rounded to ``digits`` significant figures, for prose or a table.
+
+    Magnitudes in ``fixed`` (lower bound included, upper excluded) are
+    written in fixed notation (``0.0123``, ``1230``); others as a mantissa
+    times a power of ten in Unicode (``8.04×10⁻³``). Magnitudes at or
+    below ``zero`` are written ``0``, never ``-0.000`` or ``1.8×10⁻¹⁵``.
+    Booleans are "yes"/"no", integers are written whole, NaN is "—".
+
+    Parameters
+    ----------
+    value : float
+        The number (a Python or NumPy scalar).
+    digits : int
+        Significant figures, at least 1.
+    zero : float
+        The tolerance below which the value is shown as 0.
+    fixed : tuple of float
+        The range of magnitudes written without a power of ten.
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    ValueError
+        If ``digits`` is below 1 or ``zero`` is negative.
+
+    Examples
+    --------
+    >>> typeset(0.00804123)
+    '0.00804'
+    >>> typeset(8.04123e-5)
+    '8.04×10⁻⁵'
+    >>> typeset(1.776e-15), typeset(-0.0)
+    ('0', '0')
+    >>> typeset(123456.0), typeset(12)
+    ('1.23×10⁵', '12')
+    """
+    if digits < 1:
+        raise ValueError(f"digits must be at least 1, got {digits}")
+    if zero < 0:
+        raise ValueError(f"zero must be non-negative, got {zero}")
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, int):
+        return str(value) if abs(value) < fixed[1] else typeset(float(value), digits)
+    value = float(value)
+    if math.isnan(value):
+        return "—"
+    if math.isinf(value):
+        return "∞" if value > 0 else "−∞"
+    if abs(value) <= zero:
+        return "0"
+    exponent = math.floor(math.log10(abs(value)))
+    mantissa = round(value / 10.0**exponent, digits - 1)
+    if abs(mantissa) >= 10:  # 9.996 rounds to 10.0
+        exponent += 1
+        mantissa /= 10
+    sign = "−" if value < 0 else ""
+    if fixed[0] <= abs(value) < fixed[1]:
+        decimals = max(digits - 1 - exponent, 0)
+        text = f"{abs(mantissa) * 10.0**exponent:.{decimals}f}"
+        return sign + text
+    text = f"{abs(mantissa):.{digits - 1}f}"
+    return f"{sign}{text}×10{str(exponent).translate(_SUPERSCRIPT)}"
+
+
+@dataclass(frozen=True)
+class BookTable:
+    """A formatted table: the text of each cell, shown in full as HTML.
+
+    Attributes
+    ----------
+    frame : pandas.DataFrame
+        The cells as strings, with the readable column and row names.
+    """
+
+    frame: Any
+
+    def to_html(self) -> str:
+        """Return the whole table as HTML: no row or column is cut off."""
+        return self.frame.to_html(
+            classes="dataframe tspaper-data", border=0, escape=True, notebook=False
+        )
+
+    def _repr_html_(self) -> str:
+        return self.to_html()
+
+    def __repr__(self) -> str:
+        return self.frame.to_string()
+
+
+def _column_text(values, digits: int, zero: float) -> list[str]:
+    return [v if isinstance(v, str) else typeset(v, digits, zero=zero) for v in values]
+
+
+def book_table(
+    frame,
+    columns: Mapping | None = None,
+    *,
+    index: Mapping | None = None,
+    index_name: str | None = None,
+    digits: int = 3,
+    zero: float | Mapping = ZERO,
+) -> BookTable:
+    """Return ``frame`` formatted for the book: rounded, named, never cut off.
+
+    Each number is rounded to ``digits`` significant figures and written
+    by :func:`typeset` (a power of ten outside 10⁻³…10⁴, 0 at or below the
+    column's ``zero`` tolerance); strings are kept. ``columns`` renames the
+    columns (name → readable name with its unit, e.g. ``"rmse_q1"`` →
+    ``"RMSE q₁ (rad)"``), ``index`` renames the rows (e.g.
+    :data:`tspaper.arm.plotting.CONTROLLER_LABELS`). The HTML holds every
+    row and column, whatever pandas' display options.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame or pandas.Series
+        The numbers (a Series is one column).
+    columns : mapping, optional
+        Column renames; for MultiIndex columns, applied to every level.
+    index : mapping, optional
+        Row renames.
+    index_name : str, optional
+        The header of the row labels.
+    digits : int
+        Significant figures.
+    zero : float or mapping
+        The tolerance below which a value is shown as 0; a mapping gives
+        it per (original) column name, with :data:`ZERO` for the others.
+
+    Returns
+    -------
+    BookTable
+
+    Raises
+    ------
+    ValueError
+        If ``digits`` is below 1, a tolerance is negative, or ``columns``
+        names a column the frame does not have.
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> t = book_table(
+    ...     pd.DataFrame({"e": [1.776e-15, 0.0123456]}, index=["a", "b"]),
+    ...     {"e": "error (rad)"},
+    ... )
+    >>> t.frame["error (rad)"].tolist()
+    ['0', '0.0123']
+    """
+    import pandas as pd
+
+    if isinstance(frame, pd.Series):
+        frame = frame.to_frame()
+    if digits < 1:
+        raise ValueError(f"digits must be at least 1, got {digits}")
+    columns = dict(columns or {})
+    names = set(frame.columns.get_level_values(-1)) | set(
+        frame.columns.get_level_values(0)
+    )
+    unknown = [c for c in columns if c not in names]
+    if unknown:
+        raise ValueError(f"columns to rename not in the table: {unknown}")
+    tolerances = zero if isinstance(zero, Mapping) else {}
+    default = ZERO if isinstance(zero, Mapping) else zero
+    text = {}
+    for col in frame.columns:
+        key = col[-1] if isinstance(col, tuple) else col
+        tol = tolerances.get(key, tolerances.get(col, default))
+        if tol < 0:
+            raise ValueError(f"tolerance of column {col!r} is negative: {tol}")
+        text[col] = _column_text(frame[col].tolist(), digits, tol)
+    out = pd.DataFrame(text, index=frame.index)
+    out.columns = frame.columns
+    if columns:
+        out = out.rename(columns=columns)
+    if index:
+        out = out.rename(index=index)
+    if index_name is not None:
+        out.index.name = index_name
+    return BookTable(out)
+
+
+#: The Monte Carlo statistics of :func:`monte_carlo_table`: key of
+#: :func:`tspaper.arm.comparison.monte_carlo_summary` → (header, scale).
+MC_STATISTICS = {
+    "median_tracking_error": ("median error (mrad)", 1e3),
+    "p90_tracking_error": ("90th pct. error (mrad)", 1e3),
+    "within_tolerance": ("within tol. (%)", 100.0),
+    "left_region": ("left region (%)", 100.0),
+    "diverged": ("diverged (%)", 100.0),
+    "saturated": ("saturated (%)", 100.0),
+}
+
+
+def monte_carlo_table(
+    summary: Mapping[str, Mapping[str, Mapping[str, float]]],
+    statistics: Sequence[str] = (
+        "median_tracking_error",
+        "p90_tracking_error",
+        "within_tolerance",
+        "diverged",
+    ),
+    labels: Mapping[str, str] | None = None,
+):
+    """Return the Monte Carlo statistics as one table: a column group per condition.
+
+    Parameters
+    ----------
+    summary : mapping
+        ``{condition: {controller: {statistic: value}}}``, the output of
+        :func:`tspaper.arm.comparison.monte_carlo_summary`.
+    statistics : sequence of str
+        Keys of :data:`MC_STATISTICS`, in the order of the columns; errors
+        are shown in mrad and fractions in per cent.
+    labels : mapping, optional
+        Readable controller names for the rows; by default
+        :data:`tspaper.arm.plotting.CONTROLLER_LABELS`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per controller; MultiIndex columns (condition, statistic
+        with its unit). Pass it to :func:`book_table` to show it.
+
+    Raises
+    ------
+    ValueError
+        If ``summary`` is empty or a statistic is unknown.
+    """
+    import pandas as pd
+
+    if not summary:
+        raise ValueError("summary has no condition")
+    unknown = [s for s in statistics if s not in MC_STATISTICS]
+    if unknown:
+        raise ValueError(f"unknown statistics {unknown}; known: {list(MC_STATISTICS)}")
+    if labels is None:
+        from .arm.plotting import CONTROLLER_LABELS as labels
+    controllers = list(next(iter(summary.values())))
+    data = {
+        (cond, MC_STATISTICS[s][0]): [
+            per[n][s] * MC_STATISTICS[s][1] if n in per else np.nan for n in controllers
+        ]
+        for cond, per in summary.items()
+        for s in statistics
+    }
+    table = pd.DataFrame(data, index=[labels.get(n, n) for n in controllers])
+    table.columns = pd.MultiIndex.from_tuples(table.columns, names=["condition", None])
+    table.index.name = "controller"
+    return table
 
 
 def broken_latex(lhs: str, expr, width: int = 90) -> str:

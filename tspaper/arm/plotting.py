@@ -1,16 +1,30 @@
-"""Drawing helpers shared by the chapters: the arm and its frame.
+"""Drawing helpers shared by the chapters: one style, the arm, the paper's figures.
 
 Only matplotlib code lives here; every number drawn comes from the other
-modules.
+modules. :data:`STYLE` is the book's one figure style (the build applies it
+to every chapter through ``book/_ext/tspaper_figures.py``), and
+:data:`CONTROLLER_LABELS` the one set of controller names, which the
+tables use too (:func:`tspaper.book.book_table`).
 """
 
 from __future__ import annotations
+
+import re
 
 import numpy as np
 
 from .kinematics import elbow_position, tip_position
 
 __all__ = [
+    "STYLE",
+    "COLUMN_PX",
+    "CONTROLLER_LABELS",
+    "label",
+    "use_style",
+    "legend_outside",
+    "draw_disk",
+    "smallest_text_px",
+    "animation_html",
     "draw_arm",
     "ellipse_projection",
     "animate_arms",
@@ -22,6 +36,134 @@ __all__ = [
     "figure_frontiers",
     "figure_monte_carlo",
 ]
+
+
+#: The book's figure style (matplotlib rcParams). PNG at 200 dpi, so that a
+#: figure of the column's width has twice the pixels of its display; text of
+#: at least 10 pt at the drawn size (:func:`smallest_text_px` checks a figure).
+STYLE = {
+    "figure.dpi": 200,
+    "savefig.dpi": 200,
+    "figure.figsize": (7.0, 3.6),
+    "font.size": 12,
+    "axes.titlesize": 12,
+    "axes.labelsize": 12,
+    "xtick.labelsize": 11,
+    "ytick.labelsize": 11,
+    "legend.fontsize": 11,
+    "legend.title_fontsize": 11,
+    "figure.titlesize": 12,
+    "legend.frameon": False,
+    "lines.linewidth": 1.6,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+}
+#: Width (CSS px) of the book's content column at a 1300 px window: figures
+#: wider than this are scaled down to it (the browser tests measure it).
+COLUMN_PX = 760
+#: CSS pixels per inch.
+_CSS_DPI = 96
+
+#: Readable controller names, for figures and tables alike: the fair
+#: comparison's families (:data:`tspaper.arm.comparison.FAMILIES`) and the
+#: controllers of the simulation chapter
+#: (:func:`tspaper.paper.audit.standard_controllers`).
+CONTROLLER_LABELS = {
+    "pid": "PID as printed",
+    "pid+G": "PID + gravity compensation",
+    "pid+FF": "PID + the T-S feedforward",
+    "ct": "computed torque",
+    "lqr": "gain-scheduled LQR",
+    "ts": "T-S PDC, certified gains",
+    "ts-old": "T-S PDC, first version's gains",
+    "ts_paper": "T-S PDC, printed gains",
+}
+
+
+def label(name: str) -> str:
+    """Return the readable name of a controller (``name`` itself if it has none).
+
+    Examples
+    --------
+    >>> label("pid"), label("other")
+    ('PID as printed', 'other')
+    """
+    return CONTROLLER_LABELS.get(name, name)
+
+
+def use_style() -> None:
+    """Apply :data:`STYLE` to matplotlib (the book's build does it for every chapter)."""
+    import matplotlib as mpl
+
+    mpl.rcParams.update(STYLE)
+
+
+def legend_outside(ax_or_fig, *, ncol: int | None = None, **kwargs):
+    """Place the legend below the axes (or the figure), outside the data.
+
+    ``ax_or_fig`` is an Axes or a Figure; a figure's legend gathers the
+    labelled artists of all its axes, once each (call it after
+    ``tight_layout``; the book saves figures with a tight bounding box, so
+    the legend below is kept). Returns the legend.
+    """
+    from matplotlib.figure import Figure
+
+    if isinstance(ax_or_fig, Figure):
+        pairs = {}
+        for ax in ax_or_fig.axes:
+            for handle, text in zip(*ax.get_legend_handles_labels()):
+                pairs.setdefault(text, handle)
+        return ax_or_fig.legend(
+            list(pairs.values()),
+            list(pairs),
+            loc="upper center",
+            bbox_to_anchor=(0.5, 0.0),
+            ncol=ncol or max(min(len(pairs), 3), 1),
+            **kwargs,
+        )
+    n = len(ax_or_fig.get_legend_handles_labels()[1])
+    return ax_or_fig.legend(
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.2),
+        ncol=ncol or max(min(n, 3), 1),
+        **kwargs,
+    )
+
+
+def draw_disk(ax, centre: float, radius: float, **kwargs):
+    """Draw the circle of ``centre`` and ``radius`` in the complex plane, as a circle.
+
+    The axes get an equal aspect (adjusting the data limits), so the disk
+    never shows as an ellipse, and limits that hold the whole disk.
+    Returns the patch.
+    """
+    from matplotlib.patches import Circle
+
+    kwargs = {"fill": False, "ls": "--", "color": "k", **kwargs}
+    patch = ax.add_patch(Circle((centre, 0.0), radius, **kwargs))
+    ax.update_datalim([(centre - radius, -radius), (centre + radius, radius)])
+    ax.autoscale_view()
+    ax.set_aspect("equal", adjustable="datalim")
+    return patch
+
+
+def smallest_text_px(fig, column_px: float = COLUMN_PX) -> float:
+    """Return the size (CSS px) of the smallest visible text of ``fig`` as displayed.
+
+    The book shows a figure at its size in CSS pixels (inches × 96), scaled
+    down to the column when wider than ``column_px``; a text of s points
+    is then s / 72 × 96 px times that scale. Empty texts are ignored.
+    """
+    width_px = fig.get_figwidth() * _CSS_DPI
+    scale = min(1.0, column_px / width_px) if width_px > 0 else 1.0
+    sizes = [
+        t.get_fontsize()
+        for t in fig.findobj(
+            lambda a: hasattr(a, "get_text") and hasattr(a, "get_fontsize")
+        )
+        if t.get_visible() and t.get_text().strip()
+    ]
+    return min(sizes) / 72 * _CSS_DPI * scale if sizes else float("inf")
 
 
 def draw_arm(ax, q, params, *, color="C0", label=None, frame=True):
@@ -67,28 +209,38 @@ def ellipse_projection(X, level: float, idx=(0, 1), n: int = 200):
     return np.sqrt(level) * (L @ np.stack([np.cos(t), np.sin(t)])).T
 
 
-def animate_arms(results: dict, params, path_xy, frames: int = 60, dpi: int = 60):
-    """Animate the arm under each controller (HTML5/JS).
+def animate_arms(
+    results: dict, params, path_xy, frames: int = 60, dpi: int = 160, ncols: int = 2
+):
+    """Animate the arm under each controller, one panel per controller.
 
     ``results`` maps names to :class:`tspaper.arm.simulate.SimResult`;
-    ``path_xy`` (N, 2) is the desired tip path. Returns a matplotlib
-    ``FuncAnimation``; embed it with ``.to_jshtml()``.
+    ``path_xy`` (N, 2) is the desired tip path. The panels stand in a grid
+    of ``ncols`` columns, 7 in wide, drawn at ``dpi`` (1.5 times the column's
+    pixels at 160). Returns a matplotlib ``FuncAnimation``; embed it with
+    :func:`animation_html`, which works offline.
     """
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation
 
     names = list(results)
-    fig, axes = plt.subplots(1, len(names), figsize=(2.6 * len(names), 2.8), dpi=dpi)
+    ncols = min(ncols, len(names))
+    nrows = -(-len(names) // ncols)
+    fig, axes = plt.subplots(
+        nrows, ncols, figsize=(7.0, 3.6 * nrows), dpi=dpi, squeeze=False
+    )
+    for ax in axes.ravel()[len(names) :]:
+        ax.set_visible(False)
     idx = np.linspace(0, len(next(iter(results.values())).t) - 1, frames).astype(int)
     lines, traces = [], []
-    for ax, name in zip(np.atleast_1d(axes), names):
+    for ax, name in zip(axes.ravel(), names):
         ax.plot(path_xy[:, 0], path_xy[:, 1], "k--", lw=1)
         (arm,) = ax.plot([], [], "-o", lw=3, ms=4, color="C0")
         (trace,) = ax.plot([], [], "-", lw=1.5, color="C3")
         ax.set_xlim(-0.1, 0.6)
         ax.set_ylim(0.8, -0.05)
         ax.set_aspect("equal")
-        ax.set_title(name, fontsize=9)
+        ax.set_title(label(name))
         ax.set_xticks([])
         ax.set_yticks([])
         lines.append(arm)
@@ -106,40 +258,88 @@ def animate_arms(results: dict, params, path_xy, frames: int = 60, dpi: int = 60
             trace.set_data(tips[name][: k + 1, 0], tips[name][: k + 1, 1])
         return lines + traces
 
+    fig.tight_layout()
     anim = FuncAnimation(fig, update, frames=frames, interval=100, blit=True)
     plt.close(fig)
     return anim
 
 
+#: The player's icons (Font Awesome from a CDN in matplotlib's template) as
+#: plain characters, so that the player works offline.
+_PLAYER_ICONS = {
+    "fa-minus": "−",
+    "fa-fast-backward": "⇤",
+    "fa-step-backward": "◁",
+    "fa-play fa-flip-horizontal": "◀",
+    "fa-pause": "❚❚",
+    "fa-play": "▶",
+    "fa-step-forward": "▷",
+    "fa-fast-forward": "⇥",
+    "fa-plus": "+",
+}
+
+
+def animation_html(anim, default_mode: str = "once") -> str:
+    """Return ``anim`` as a self-contained HTML player: frames embedded, no CDN.
+
+    matplotlib's ``to_jshtml`` links the player's icons from a CDN; they
+    are replaced by characters, and the frame is shown at the column's full
+    width (``tspaper-animation``, styled by ``book/_static/tspaper.css``).
+    """
+    html = anim.to_jshtml(default_mode=default_mode)
+    html = re.sub(r"<link[^>]*font-awesome[^>]*>", "", html)
+    for icon, text in _PLAYER_ICONS.items():
+        html = html.replace(f'<i class="fa {icon}"></i>', text)
+    if "http://" in html or "https://" in html:
+        raise RuntimeError("the animation's HTML still loads an external resource")
+    return f'<div class="tspaper-animation">{html}</div>'
+
+
 def figure_path(runs: dict, params):
-    """Twin of the paper's Fig. 2: the tip path, desired and per controller."""
+    """Twin of paper Fig. 2: the tip path, desired and per controller.
+
+    The axes hold every path (a diverging controller widens them) at an
+    equal aspect, with the legend beside the data.
+    """
     import matplotlib.pyplot as plt
 
     first = next(iter(runs.values()))
     ref = tip_position(first.x_d[:, :2], params)
-    fig, ax = plt.subplots(figsize=(5, 4.5))
+    fig, ax = plt.subplots(figsize=(7.0, 5.0))
     ax.plot(ref[:, 0], ref[:, 1], "k--", lw=2, label="desired")
     for name, r in runs.items():
         xy = tip_position(r.x[:, :2], params)
-        ax.plot(xy[:, 0], xy[:, 1], label=name)
-    ax.set_xlim(0.2, 0.5)
-    ax.set_ylim(0.7, 0.45)
+        ax.plot(xy[:, 0], xy[:, 1], label=label(name))
+    # Limits from every curve (matplotlib's autoscaling), y pointing down.
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.autoscale_view()
+    if not ax.yaxis_inverted():
+        ax.invert_yaxis()
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m), along gravity")
-    ax.legend(fontsize=8)
+    ax.legend(loc="center left", bbox_to_anchor=(1.02, 0.5))
+    fig.tight_layout()
     return fig
 
 
+_JOINT_TEX = {
+    "q1": "$q_1$",
+    "q2": "$q_2$",
+    "dq1": r"$\dot q_1$",
+    "dq2": r"$\dot q_2$",
+}
+
+
 def figure_rmse(runs: dict, published: dict):
-    """Twins of Figs. 3 and 4: RMSE bars per controller, the paper's T-S in grey."""
+    """Twins of paper Figs. 3 and 4: RMSE bars per controller, the paper's T-S in grey."""
     import matplotlib.pyplot as plt
 
     names = list(runs)
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.4))
+    fig, axes = plt.subplots(1, 2, figsize=(8.0, 3.8))
     width = 0.8 / (len(names) + 1)
     for ax, keys, unit, title in (
-        (axes[0], ("q1", "q2"), "rad", "Fig. 3: joint angles"),
-        (axes[1], ("dq1", "dq2"), "rad/s", "Fig. 4: joint velocities"),
+        (axes[0], ("q1", "q2"), "rad", "joint angles"),
+        (axes[1], ("dq1", "dq2"), "rad/s", "joint velocities"),
     ):
         for j, k in enumerate(keys):
             ax.bar(
@@ -156,34 +356,37 @@ def figure_rmse(runs: dict, published: dict):
                     runs[n].rmse[k],
                     width,
                     color=f"C{i}",
-                    label=n if j == 0 else None,
+                    label=label(n) if j == 0 else None,
                 )
-        ax.set_xticks([0, 1], keys)
+        ax.set_xticks([0, 1], [_JOINT_TEX[k] for k in keys])
         ax.set_yscale("log")
         ax.set_ylabel(f"RMSE ({unit})")
         ax.set_title(title)
-        ax.legend(fontsize=7)
     fig.tight_layout()
+    legend_outside(fig, ncol=3)
     return fig
 
 
 def figure_joints(runs: dict, col: int, error: bool, ylabel: str, fig_numbers):
-    """Twins of Figs. 5–12: joints ``col``, ``col + 1`` (or their errors) over time."""
+    """Twins of paper Figs. 5–12: joints ``col``, ``col + 1`` (or their errors) over time.
+
+    ``fig_numbers`` are the paper's numbers of the two panels, for the
+    caption; the panels carry no "Fig. N" title of their own.
+    """
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
+    fig, axes = plt.subplots(2, 1, figsize=(8.0, 5.5), sharex=True)
     first = next(iter(runs.values()))
     for j, ax in enumerate(axes):
         k = col + j
         if not error:
             ax.plot(first.t, first.x_d[:, k], "k--", lw=2, label="reference")
         for name, r in runs.items():
-            ax.plot(r.t, (r.x - r.x_d)[:, k] if error else r.x[:, k], label=name)
+            ax.plot(r.t, (r.x - r.x_d)[:, k] if error else r.x[:, k], label=label(name))
         ax.set_ylabel(ylabel.format(j + 1))
-        ax.set_title(f"Fig. {fig_numbers[j]}", fontsize=9)
-    axes[0].legend(fontsize=7, ncol=3)
     axes[1].set_xlabel("t (s)")
     fig.tight_layout()
+    legend_outside(fig, ncol=3)
     return fig
 
 
@@ -214,7 +417,7 @@ def figure_frontiers(fc, families=None):
     import matplotlib.pyplot as plt
 
     names = list(fc.frontiers) if families is None else list(families)
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2), sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(8.0, 4.2), sharey=True)
     for ax, kind, xlabel in (
         (axes[0], "corrective_effort", r"$\int\|u-\tau_d\|^2 dt$ (N² m² s)"),
         (axes[1], "peak_torque", r"peak $|u_i|$ (N m)"),
@@ -225,7 +428,7 @@ def figure_frontiers(fc, families=None):
             x, y = fr.cost(kind), fr.error
             ax.plot(x, y, "o", color=color, alpha=0.3, ms=4)
             i = fr.front(kind)
-            ax.plot(x[i], y[i], "-", color=color, label=n)
+            ax.plot(x[i], y[i], "-", color=color, label=label(n))
             j = int(np.argmin(np.abs(fr.knob - fc.knob[n])))
             ax.plot(x[j], y[j], "*", color=color, ms=13, mec="k")
         ax.set_xscale("log")
@@ -236,8 +439,8 @@ def figure_frontiers(fc, families=None):
     axes[0].set_ylabel(
         r"tracking error $\sqrt{\mathrm{RMSE}_{q_1}^2+\mathrm{RMSE}_{q_2}^2}$ (rad)"
     )
-    axes[1].legend(fontsize=8, loc="upper right")
     fig.tight_layout()
+    legend_outside(fig, ncol=2)
     return fig
 
 
@@ -255,10 +458,10 @@ def figure_monte_carlo(mc):
     conds = list(mc)
     names = list(mc[conds[0]])
     fig, axes = plt.subplots(
-        len(conds), 2, figsize=(10, 2.4 * len(conds)), sharex=True, squeeze=False
+        len(conds), 2, figsize=(8.0, 2.6 * len(conds)), sharex=True, squeeze=False
     )
     for row, cond in enumerate(conds):
-        for col, (label, get) in enumerate(
+        for col, (what, get) in enumerate(
             (
                 ("tracking error (rad)", lambda r: tracking_error(r.rmse)),
                 ("peak |u_i| (N m)", lambda r: r.peak_torque),
@@ -270,10 +473,15 @@ def figure_monte_carlo(mc):
                 for v in (get(mc[cond][n]) for n in names)
             ]
             ax.violinplot(data, showmedians=True)
-            ax.set_ylabel(f"log10 {label}", fontsize=8)
-            ax.set_title(cond, fontsize=9, loc="left")
+            ax.set_ylabel(f"log₁₀ {what}")
+            ax.set_title(cond, loc="left")
             ax.grid(True, axis="y", alpha=0.3)
     for ax in axes[-1]:
-        ax.set_xticks(range(1, len(names) + 1), names, rotation=30, fontsize=8)
+        ax.set_xticks(
+            range(1, len(names) + 1),
+            [label(n) for n in names],
+            rotation=35,
+            ha="right",
+        )
     fig.tight_layout()
     return fig

@@ -1,0 +1,42 @@
+"""The book's figure style in every chapter, without a line in the chapters.
+
+``tspaper.arm.plotting.STYLE`` is written to a ``matplotlibrc`` in the build
+folder, and ``MATPLOTLIBRC`` names it, when the build starts. The kernels
+that execute the chapters are started by this process and inherit the
+variable, so matplotlib reads the style when a chapter imports it. The
+execution cache is keyed on the package's sources
+(``book/_ext/tspaper_cache.py``), so a change of style executes the
+chapters again.
+"""
+
+import os
+from pathlib import Path
+
+from tspaper.arm.plotting import STYLE
+
+
+def rc_line(key: str, value) -> str:
+    """Return one ``matplotlibrc`` line: ``key: value`` (tuples comma-separated).
+
+    Examples
+    --------
+    >>> rc_line("figure.figsize", (7.0, 3.6))
+    'figure.figsize: 7.0, 3.6'
+    """
+    if isinstance(value, (tuple, list)):
+        value = ", ".join(str(v) for v in value)
+    return f"{key}: {value}"
+
+
+def _write_style(app, config):
+    folder = Path(app.outdir).parent / "matplotlib"
+    folder.mkdir(parents=True, exist_ok=True)
+    rc = folder / "matplotlibrc"
+    rc.write_text("\n".join(rc_line(k, v) for k, v in STYLE.items()) + "\n")
+    os.environ["MATPLOTLIBRC"] = str(rc)
+
+
+def setup(app):
+    """Write the style when the configuration is read (before any execution)."""
+    app.connect("config-inited", _write_style)
+    return {"parallel_read_safe": True, "parallel_write_safe": True}
