@@ -46,3 +46,122 @@ def test_the_arm_premises_fit_the_column():
     for k, z in enumerate(symbolic.premise_expressions(), start=1):
         latex = broken_latex(f"z_{{{k}}}", sp.simplify(z))
         assert max(len(line) for line in _lines(latex)) <= 110, k
+
+
+# --- typeset numbers, the table formatter, the Monte Carlo table -------------
+
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from tspaper.book import (  # noqa: E402
+    MC_STATISTICS,
+    ZERO,
+    book_table,
+    monte_carlo_table,
+    typeset,
+)
+
+
+@pytest.mark.parametrize(
+    "value, text",
+    [
+        (0.00804123, "0.00804"),
+        (8.04123e-5, "8.04×10⁻⁵"),
+        (123456.0, "1.23×10⁵"),
+        (1.23456, "1.23"),
+        (-0.0123456, "−0.0123"),
+        (9.996e-5, "1.00×10⁻⁴"),
+        (True, "yes"),
+        (np.float64(2.5e-7), "2.50×10⁻⁷"),
+    ],
+)
+def test_typeset_rounds_to_three_significant_figures(value, text):
+    assert typeset(value) == text
+
+
+@pytest.mark.parametrize("value", [1.776e-15, -1e-13, 0.0, -0.0, np.float64(-3e-16)])
+def test_typeset_writes_values_at_or_below_the_tolerance_as_zero(value):
+    # ZERO = 1e-12: floating-point round-off, not a result.
+    assert typeset(value) == "0"
+
+
+def test_typeset_has_no_e_notation_and_no_negative_zero():
+    for value in np.geomspace(1e-14, 1e9, 200) * np.resize([1, -1], 200):
+        text = typeset(value)
+        assert "e" not in text and text not in ("-0", "−0", "-0.000")
+
+
+def test_typeset_rejects_zero_digits():
+    with pytest.raises(ValueError):
+        typeset(1.0, digits=0)
+
+
+def _frame():
+    return pd.DataFrame(
+        {"rmse_q1": [1.776e-15, 0.0123456, 3.0e-6], "name": ["a", "b", "c"]},
+        index=["pid", "ts", "ct"],
+    )
+
+
+def test_book_table_renames_columns_and_rows_and_rounds():
+    from tspaper.arm.plotting import CONTROLLER_LABELS
+
+    t = book_table(_frame(), {"rmse_q1": "RMSE q₁ (rad)"}, index=CONTROLLER_LABELS)
+    assert list(t.frame.columns) == ["RMSE q₁ (rad)", "name"]
+    assert list(t.frame.index) == [CONTROLLER_LABELS[n] for n in ("pid", "ts", "ct")]
+    assert t.frame["RMSE q₁ (rad)"].tolist() == ["0", "0.0123", "3.00×10⁻⁶"]
+
+
+def test_book_table_takes_a_tolerance_per_column():
+    t = book_table(_frame(), zero={"rmse_q1": 1e-5})
+    assert t.frame["rmse_q1"].tolist() == ["0", "0.0123", "0"]
+
+
+def test_book_table_shows_every_row_and_column_whatever_the_display_options():
+    wide = pd.DataFrame(np.arange(40 * 70, dtype=float).reshape(70, 40) + 0.5)
+    with pd.option_context("display.max_columns", 5, "display.max_rows", 5):
+        html = book_table(wide)._repr_html_()
+    assert "…" not in html and "..." not in html
+    assert html.count("<tr") == 70 + 1  # the header row and every data row
+    assert 'class="tspaper-scroll"' in html
+
+
+def test_book_table_rejects_an_unknown_column():
+    with pytest.raises(ValueError, match="not in the table"):
+        book_table(_frame(), {"nope": "x"})
+
+
+def _summary():
+    stats = {k: 0.01 * (i + 1) for i, k in enumerate(MC_STATISTICS)}
+    return {
+        cond: {n: dict(stats) for n in ("pid", "ts")}
+        for cond in ("1 kHz, saturated", "250 Hz, saturated")
+    }
+
+
+def test_monte_carlo_table_is_one_table_with_a_column_group_per_condition():
+    table = monte_carlo_table(_summary())
+    assert table.columns.nlevels == 2
+    assert list(table.columns.get_level_values(0).unique()) == [
+        "1 kHz, saturated",
+        "250 Hz, saturated",
+    ]
+    assert table.shape == (2, 2 * 4)
+    assert table.index.tolist() == ["PID as printed", "T-S PDC, certified gains"]
+
+
+def test_monte_carlo_table_shows_errors_in_mrad_and_fractions_in_percent():
+    table = monte_carlo_table(_summary(), ["median_tracking_error", "diverged"])
+    cond = "1 kHz, saturated"
+    err = table[(cond, MC_STATISTICS["median_tracking_error"][0])].iloc[0]
+    div = table[(cond, MC_STATISTICS["diverged"][0])].iloc[0]
+    assert err == pytest.approx(0.01 * 1e3) and div == pytest.approx(0.05 * 100)
+
+
+def test_monte_carlo_table_rejects_an_unknown_statistic():
+    with pytest.raises(ValueError, match="unknown statistics"):
+        monte_carlo_table(_summary(), ["nope"])
+
+
+def test_the_zero_tolerance_is_stated_and_small():
+    assert 0 < ZERO <= 1e-9

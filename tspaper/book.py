@@ -136,10 +136,15 @@ class BookTable:
     frame: Any
 
     def to_html(self) -> str:
-        """Return the whole table as HTML: no row or column is cut off."""
-        return self.frame.to_html(
+        """Return the whole table as HTML: no row or column is cut off.
+
+        The table stands in a ``tspaper-scroll`` box, which scrolls when the
+        table is wider than the column (``book/_static/tspaper.css``).
+        """
+        table = self.frame.to_html(
             classes="dataframe tspaper-data", border=0, escape=True, notebook=False
         )
+        return '<div class="tspaper-scroll">' + table + "</div>"
 
     def _repr_html_(self) -> str:
         return self.to_html()

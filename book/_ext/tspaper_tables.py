@@ -13,13 +13,16 @@ its caption stands above the data::
     ```
 
 The HTML is that of a figure (``<figure class="tspaper-table">``, with the
-``<figcaption>`` first); ``book/_static/tspaper.css`` styles it.
+``<figcaption>`` first, and the data in a ``tspaper-scroll`` box that
+scrolls when wider than the column); ``book/_static/tspaper.css`` styles it.
 """
 
 from docutils import nodes
 from myst_nb.ext.glue.directives import PasteFigureDirective
 
 CLASS = "tspaper-table"
+#: The class of an intended scroll wrapper (book/_static/tspaper.css).
+SCROLL = "tspaper-scroll"
 
 
 class glued_table(nodes.figure):  # noqa: N801 (docutils names nodes in lower case)
@@ -42,9 +45,11 @@ class PasteTableDirective(PasteFigureDirective):
             c for c in figure.children if isinstance(c, nodes.caption)
         ]
         table.extend(captions)
-        table.extend(
-            c for c in figure.children if not isinstance(c, nodes.caption)
-        )
+        for child in figure.children:
+            if not isinstance(child, nodes.caption):
+                # The data scroll in their own box when wider than the column.
+                child["classes"].append(SCROLL)
+                table.append(child)
         table["classes"].append(CLASS)
         if name is not None:
             self.options["name"] = name

@@ -1,4 +1,4 @@
-"""The scorecard as HTML: a summary strip, one compact row per item, details on demand.
+"""The scorecard as HTML: a summary strip, the rows grouped by verdict, details on demand.
 
 Presentation only: the verdicts come from :func:`tspaper.paper.claims.scorecard`.
 """
@@ -11,7 +11,7 @@ from html import escape
 
 from .claims import VERDICTS, Verdict
 
-__all__ = ["scorecard_html", "VERDICT_COLOURS", "SHORT"]
+__all__ = ["scorecard_html", "VERDICT_COLOURS", "SHORT", "COLUMNS"]
 
 #: Background colour of each verdict's chip.
 VERDICT_COLOURS = {
@@ -29,15 +29,18 @@ _CSS = """
 <style>
 .sc-summary { display: flex; flex-wrap: wrap; gap: .4em; margin: .5em 0 1em; }
 .sc-chip { display: inline-block; color: #fff; border-radius: 1em; padding: .1em .7em;
-           font-size: .85em; white-space: nowrap; }
+           font-size: 14px; font-weight: 600; white-space: nowrap; }
 .sc-wrap { width: 100%; overflow-x: auto; }
-table.scorecard { width: 100%; border-collapse: collapse; font-size: .85em; }
-table.scorecard th, table.scorecard td { padding: .3em .5em; border-bottom: 1px solid #ddd;
-                                         vertical-align: top; text-align: left; }
-table.scorecard td.sc-item { min-width: 14em; }
-table.scorecard .sc-where { color: #666; font-size: .9em; }
-table.scorecard details { max-width: 28em; }
-table.scorecard details p { margin: .3em 0; overflow-wrap: anywhere; }
+table.scorecard { width: 100%; border-collapse: collapse; font-size: 14px; }
+table.scorecard th, table.scorecard td { padding: .35em .5em; border-bottom: 1px solid #ddd;
+                                         vertical-align: top; text-align: left;
+                                         overflow-wrap: normal; word-break: normal; }
+table.scorecard tr.sc-group th { padding-top: 1em; font-size: 15px; border-bottom: 2px solid #999; }
+table.scorecard td.sc-item { min-width: 10em; }
+table.scorecard td.sc-verdict { white-space: nowrap; }
+table.scorecard td.sc-reason { min-width: 14em; }
+table.scorecard details { margin-top: .3em; }
+table.scorecard details p { margin: .2em 0; }
 </style>
 """
 
@@ -62,30 +65,67 @@ def _short(text: str, row: Verdict) -> str:
     return f'<a href="{row.link}">see {escape(label)}</a>'
 
 
-def scorecard_html(rows: Sequence[Verdict]) -> str:
-    """HTML of the scorecard: a strip of verdict counts, then the compact table."""
-    counts = Counter(r.verdict for r in rows)
-    strip = "".join(_chip(v, f"{counts[v]} {v}") for v in VERDICTS if counts[v])
-    body = []
-    for r in rows:
-        details = (
-            f"<details><summary>why</summary><p>{escape(r.reason or '—')}</p>"
-            f"<p><b>published:</b> {escape(r.published)}</p>"
-            f"<p><b>ours:</b> {escape(r.ours)}</p></details>"
-        )
-        body.append(
-            f'<tr id="sc-{escape(r.id)}"><td class="sc-item">{escape(r.item)}<br>'
-            f'<span class="sc-where">{escape(r.where)}</span></td>'
-            f"<td>{_short(r.published, r)}</td><td>{_short(r.ours, r)}</td>"
-            f"<td>{_chip(r.verdict)}</td>"
-            f'<td><a href="{r.link}">{escape(r.chapter)}</a></td><td>{details}</td></tr>'
-        )
-    head = (
-        "<tr><th>item</th><th>published</th><th>ours</th><th>verdict</th>"
-        "<th>computed in</th><th>details</th></tr>"
+#: The columns, in order: (header, class of the cell).
+COLUMNS = (
+    ("item", "sc-item"),
+    ("verdict", "sc-verdict"),
+    ("published", "sc-published"),
+    ("ours", "sc-ours"),
+    ("reason", "sc-reason"),
+)
+
+
+def _row(r: Verdict) -> str:
+    details = (
+        "<details><summary>details</summary>"
+        f"<p><b>where:</b> {escape(r.where)}</p>"
+        f"<p><b>published:</b> {escape(r.published)}</p>"
+        f"<p><b>ours:</b> {escape(r.ours)}</p>"
+        f'<p><b>computed in:</b> <a href="{r.link}">{escape(r.chapter)}</a></p>'
+        "</details>"
+    )
+    cells = (
+        f'<a href="{r.link}">{escape(r.item)}</a>',
+        _chip(r.verdict),
+        _short(r.published, r),
+        _short(r.ours, r),
+        f"{escape(r.reason or '—')}{details}",
     )
     return (
+        f'<tr id="sc-{escape(r.id)}">'
+        + "".join(
+            f'<td class="{cls}" data-label="{head}">{cell}</td>'
+            for (head, cls), cell in zip(COLUMNS, cells)
+        )
+        + "</tr>"
+    )
+
+
+def scorecard_html(rows: Sequence[Verdict]) -> str:
+    """HTML of the scorecard: a strip of verdict counts, then the rows grouped by verdict.
+
+    Columns: item (linked to the cell that computes it), verdict, published,
+    ours, and the one-line reason, with the details (where, the full values,
+    the chapter) behind a toggle. Each group of a verdict has a header row
+    (``tr.sc-group``); at phone widths ``book/_static/tspaper.css`` stacks
+    the cells of a row, item and verdict first.
+    """
+    counts = Counter(r.verdict for r in rows)
+    strip = "".join(_chip(v, f"{counts[v]} {v}") for v in VERDICTS if counts[v])
+    groups = []
+    for v in VERDICTS:
+        members = [r for r in rows if r.verdict == v]
+        if not members:
+            continue
+        groups.append(
+            f'<tbody class="sc-group-{_slug(v)}"><tr class="sc-group">'
+            f'<th colspan="{len(COLUMNS)}">{escape(v)} ({len(members)})</th></tr>'
+            + "".join(_row(r) for r in members)
+            + "</tbody>"
+        )
+    head = "<tr>" + "".join(f"<th>{h}</th>" for h, _ in COLUMNS) + "</tr>"
+    return (
         f'{_CSS}<div class="sc-summary">{strip}</div><div class="sc-wrap">'
-        f'<table class="scorecard"><thead>{head}</thead><tbody>{"".join(body)}</tbody>'
+        f'<table class="scorecard"><thead>{head}</thead>{"".join(groups)}'
         f"</table></div>"
     )
