@@ -2,11 +2,18 @@
 
 Checks: MathJax typeset the equations (no raw TeX left outside code), every
 image and animation frame loaded, no error output or traceback is shown,
-internal links resolve, and nothing is wider than the content column.
-Saves screenshots of the scorecard and the simulation chapter under
-``_build/screenshots``. Without Chromium, playwright or a MathJax the pages
-can load (a local one through TSPAPER_MATHJAX_DIR, or the CDN) this skips
-with its reason, unless TSPAPER_REQUIRE_BROWSER=1 (set by .ci/run).
+internal links resolve, and nothing is wider than the content column (at
+1300 px) or the window (at 390 px, outside scroll wrappers); table text is
+at least 13 px and of normal weight, never cut with an ellipsis; raster
+images have 1.5 times the pixels they are shown with, and figure text is
+at least 9 px; "Next" never leads from the chapters into the API pages;
+headings, captions and the scorecard name the article's items "paper
+Table 1", never bare. Saves screenshots of every chapter page at 1300 and
+390 px under ``_build/screenshots``. Without Chromium, playwright or a
+MathJax the pages can load (a local one through TSPAPER_MATHJAX_DIR, or the
+CDN) this skips with its reason, unless TSPAPER_REQUIRE_BROWSER=1 (set by
+.ci/run). The checks of the HTML files alone (links, "Next") need no
+browser, only the built book.
 """
 
 from __future__ import annotations
@@ -14,13 +21,15 @@ from __future__ import annotations
 import functools
 import http.server
 import os
+import re
 import shutil
 import threading
+from html.parser import HTMLParser
 from urllib.parse import urljoin, urlparse
 
 import pytest
 
-from .book_build import ROOT, chapters
+from .book_build import ROOT, chapters, reading_path
 
 pytestmark = [pytest.mark.notebooks, pytest.mark.xdist_group("book")]
 
@@ -179,7 +188,7 @@ def test_scorecard_fits_the_column_and_colours_every_verdict(site):
     )
     chips = page.evaluate("""() => Array.from(document.querySelectorAll('table.scorecard .sc-chip'))
       .map(c => [c.textContent, getComputedStyle(c).backgroundColor])""")
-    rows = page.locator("table.scorecard tbody tr").count()
+    rows = page.locator("table.scorecard tbody tr:not(.sc-group)").count()
     assert len(chips) == rows > 0
     wrong = [(v, c) for v, c in chips if c != _rgb(VERDICT_COLOURS[v])]
     assert not wrong, f"verdict chips without their colour: {wrong[:3]}"
@@ -300,3 +309,366 @@ def test_nothing_is_wider_than_the_column(site, chapter):
     assert not found, f"{len(found)} too wide on {chapter}:\n" + "\n".join(
         map(_describe, found)
     )
+
+
+SHOTS = ROOT / "_build" / "screenshots"
+
+
+def _open(site, chapter, width):
+    browser, base, _ = site
+    page = browser.new_page(viewport={"width": width, "height": 900})
+    page.goto(urljoin(base, f"{chapter}.html"), wait_until="load")
+    page.evaluate(
+        "async () => { if (window.MathJax && MathJax.startup) "
+        "{ await MathJax.startup.promise; } }"
+    )
+    return page
+
+
+# --- tables --------------------------------------------------------------
+
+#: Smallest font size (CSS px) and weight of table text.
+TABLE_MIN_PX, TABLE_MIN_WEIGHT = 13.0, 400
+
+TABLE_TEXT = """() => {
+  const out = [];
+  document.querySelectorAll('article.bd-article table td, article.bd-article table th')
+    .forEach(c => {
+      if (!c.textContent.trim()) return;
+      const s = getComputedStyle(c);
+      out.push({text: c.textContent.trim().slice(0, 40),
+                size: parseFloat(s.fontSize), weight: parseInt(s.fontWeight),
+                colour: s.color, opacity: parseFloat(s.opacity)});
+    });
+  return out;
+}"""
+
+
+@pytest.mark.parametrize("chapter", chapters())
+def test_table_text_is_at_least_13_px_of_normal_weight_and_never_cut(site, chapter):
+    """Every non-empty table cell: font ≥ 13 px, weight ≥ 400, opaque, no "…"."""
+    page = _open(site, chapter, 1300)
+    cells = page.evaluate(TABLE_TEXT)
+    page.close()
+    small = [c for c in cells if c["size"] < TABLE_MIN_PX]
+    light = [c for c in cells if c["weight"] < TABLE_MIN_WEIGHT or c["opacity"] < 1]
+    cut = [c for c in cells if "…" in c["text"] or c["text"] in ("...", "⋮")]
+    assert not small, f"table text under {TABLE_MIN_PX} px on {chapter}: {small[:3]}"
+    assert not light, f"light table text on {chapter}: {light[:3]}"
+    assert not cut, f"table cells cut with an ellipsis on {chapter}: {cut[:3]}"
+
+
+# --- images and figures --------------------------------------------------
+
+#: Natural pixels per displayed pixel that a raster image needs at least.
+SHARPNESS = 1.5
+#: Smallest text inside a figure at its displayed size (CSS px).
+FIGURE_MIN_PX = 9.0
+
+RASTER = """() => Array.from(document.querySelectorAll('article.bd-article img'))
+  .filter(i => !/\\.svg($|\\?)|^data:image\\/svg/.test(i.getAttribute('src') || ''))
+  .map(i => ({src: (i.getAttribute('src') || '').slice(0, 60),
+              natural: i.naturalWidth, shown: i.getBoundingClientRect().width}))
+  .filter(i => i.shown > 0)"""
+
+
+@pytest.mark.parametrize("chapter", chapters())
+def test_raster_images_have_one_and_a_half_times_their_displayed_pixels(site, chapter):
+    """An image drawn at 1× looks soft on a high-DPI screen: natural ≥ 1.5 × shown."""
+    page = _open(site, chapter, 1300)
+    images = page.evaluate(RASTER)
+    page.close()
+    soft = [i for i in images if i["natural"] < SHARPNESS * i["shown"] - 0.5]
+    assert not soft, f"soft images on {chapter}: {soft[:3]}"
+
+
+SVG_TEXT = """async () => {
+  const sizes = [];
+  const measure = (svg, scale) => svg.querySelectorAll('text').forEach(t => {
+    const px = parseFloat(getComputedStyle(t).fontSize || t.getAttribute('font-size'));
+    if (t.textContent.trim()) sizes.push({text: t.textContent.trim().slice(0, 30), px: px * scale});
+  });
+  document.querySelectorAll('article.bd-article svg').forEach(svg => {
+    if (svg.closest('mjx-container')) return;
+    const m = svg.getScreenCTM();
+    if (m) measure(svg, Math.abs(m.a));
+  });
+  for (const img of document.querySelectorAll('article.bd-article img')) {
+    const src = img.getAttribute('src') || '';
+    if (!/\\.svg($|\\?)/.test(src) || !img.getBoundingClientRect().width) continue;
+    const doc = new DOMParser().parseFromString(await (await fetch(img.src)).text(),
+                                                'image/svg+xml');
+    const root = doc.documentElement, box = root.viewBox && root.viewBox.baseVal;
+    const w = box && box.width ? box.width : parseFloat(root.getAttribute('width'));
+    const scale = img.getBoundingClientRect().width / w;
+    root.querySelectorAll('text').forEach(t => {
+      const fs = parseFloat(t.getAttribute('font-size') ||
+        ((t.getAttribute('style') || '').match(/font-size:\\s*([\\d.]+)/) || [])[1]);
+      if (fs && t.textContent.trim())
+        sizes.push({text: t.textContent.trim().slice(0, 30), px: fs * scale});
+    });
+  }
+  return sizes;
+}"""
+
+
+@pytest.mark.parametrize("chapter", chapters())
+def test_no_figure_text_is_under_9_px(site, chapter):
+    """SVG text measured in the page; matplotlib's text checked from the figure objects.
+
+    Each chapter's figures are checked when drawn by
+    :func:`tspaper.arm.plotting.check_text_size` (a figure hook the build
+    installs, book/_ext/tspaper_figures.py), which prints a message into the
+    cell's output; none may be on the page.
+    """
+    page = _open(site, chapter, 1300)
+    sizes = page.evaluate(SVG_TEXT)
+    text = page.evaluate("() => document.body.innerText")
+    page.close()
+    from tspaper.arm.plotting import TEXT_SIZE_MESSAGE
+
+    small = [s for s in sizes if s["px"] < FIGURE_MIN_PX]
+    assert not small, f"SVG text under {FIGURE_MIN_PX} px on {chapter}: {small[:3]}"
+    reports = [line for line in text.splitlines() if TEXT_SIZE_MESSAGE in line]
+    assert not reports, (
+        f"matplotlib figures with small text on {chapter}: {reports[:3]}"
+    )
+
+
+# --- widths at 390 px ----------------------------------------------------
+
+PHONE = 390
+
+PHONE_OVERFLOWS = """(scroll) => {
+  document.querySelectorAll('details').forEach(d => { d.open = true; });
+  const vw = document.documentElement.clientWidth;
+  const scrolls = e => {
+    for (let a = e.parentElement; a && a !== document.body; a = a.parentElement) {
+      const s = getComputedStyle(a);
+      if (a.classList.contains(scroll) || ['auto', 'scroll'].includes(s.overflowX)) {
+        const r = a.getBoundingClientRect();
+        return r.left >= -1 && r.right <= vw + 1;
+      }
+    }
+    return false;
+  };
+  const hidden = e => {
+    for (let a = e; a; a = a.parentElement) {
+      const s = getComputedStyle(a);
+      if (s.display === 'none' || s.visibility === 'hidden' || s.position === 'fixed')
+        return true;
+      if (a.tagName === 'DIALOG' && !a.open) return true;
+    }
+    return false;
+  };
+  const found = [];
+  document.querySelectorAll('article.bd-article *').forEach(e => {
+    const r = e.getBoundingClientRect();
+    if (!r.width || (r.left >= -1 && r.right <= vw + 1)) return;
+    if (scrolls(e) || hidden(e)) return;
+    // Report the outermost offender only.
+    const p = e.parentElement, pr = p && p.getBoundingClientRect();
+    if (pr && (pr.left < -1 || pr.right > vw + 1) && !scrolls(p)) return;
+    found.push({tag: e.tagName.toLowerCase(), cls: String(e.className).slice(0, 40),
+                left: Math.round(r.left), right: Math.round(r.right),
+                text: (e.textContent || '').trim().slice(0, 40)});
+  });
+  return {page: document.documentElement.scrollWidth, viewport: vw, found};
+}"""
+
+
+@pytest.mark.parametrize("chapter", chapters())
+def test_nothing_is_wider_than_a_phone_outside_scroll_wrappers(site, chapter):
+    """At 390 px the page does not scroll sideways and no element sticks out.
+
+    An element may be wider than the window only inside a wrapper that
+    scrolls (class ``tspaper-scroll``, or ``overflow-x: auto``/``scroll``)
+    and itself fits. 1 px is allowed for rounding. Saves the screenshots
+    of every chapter at 1300 and 390 px.
+    """
+    page = _open(site, chapter, PHONE)
+    page.wait_for_timeout(200)
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(SHOTS / f"{chapter}-390px.png"), full_page=True)
+    result = page.evaluate(PHONE_OVERFLOWS, SCROLL_INTENDED)
+    page.close()
+    wide = _open(site, chapter, 1300)
+    wide.screenshot(path=str(SHOTS / f"{chapter}-1300px.png"), full_page=True)
+    wide.close()
+    assert result["page"] <= result["viewport"] + 1, (
+        f"{chapter} is {result['page']} px wide at {PHONE} px: {result['found'][:5]}"
+    )
+    assert not result["found"], (
+        f"too wide at {PHONE} px on {chapter}: {result['found'][:5]}"
+    )
+
+
+def test_the_scorecard_shows_every_verdict_at_390_px(site):
+    """On a phone every row's verdict chip is inside the window, not scrolled off."""
+    page = _open(site, "scorecard", PHONE)
+    chips = page.evaluate("""() => Array.from(
+        document.querySelectorAll('table.scorecard td .sc-chip')).map(c => {
+          const r = c.getBoundingClientRect();
+          return [c.textContent, r.left, r.right]; })""")
+    vw = page.evaluate("() => document.documentElement.clientWidth")
+    page.close()
+    off = [c for c in chips if c[1] < -1 or c[2] > vw + 1]
+    assert chips and not off, f"verdicts out of view at {PHONE} px: {off[:3]}"
+
+
+# --- numbering -----------------------------------------------------------
+
+#: An article item named without "paper": Table 1, Fig. 2, eq. (21), Theorem 1.
+BARE_ITEM = re.compile(
+    r"(?<!paper )(?<!paper's )\b(Tables?|Figs?\.|Figures?|[Ee]qs?\.|Theorem)\s*\(?\d"
+)
+
+NAMED_ITEMS = """() => {
+  const out = [];
+  const text = (e, keepLinks) => {
+    const c = e.cloneNode(true);
+    c.querySelectorAll('.caption-number, .headerlink, mjx-container, script').forEach(x => x.remove());
+    // Links to the book's own items (numref, eq) carry the book's numbers.
+    if (!keepLinks) c.querySelectorAll('a.reference.internal').forEach(x => x.remove());
+    return c.textContent.replace(/\\s+/g, ' ').trim();
+  };
+  document.querySelectorAll('article.bd-article :is(h1, h2, h3, h4, h5, h6)')
+    .forEach(e => out.push(['heading', text(e, false)]));
+  document.querySelectorAll('article.bd-article :is(figcaption, caption, .caption)')
+    .forEach(e => out.push(['caption', text(e, false)]));
+  document.querySelectorAll('table.scorecard td.sc-item')
+    .forEach(e => out.push(['scorecard', text(e, true)]));
+  return out;
+}"""
+
+
+@pytest.mark.parametrize("chapter", reading_path())
+def test_article_items_are_named_paper_items(site, chapter):
+    """Headings, captions and scorecard items say "paper Table 1", never a bare "Table 1".
+
+    The book's own items are named through links ({numref}, {eq}) and by
+    the caption's number, which are left out of the check.
+    """
+    page = _open(site, chapter, 1300)
+    named = page.evaluate(NAMED_ITEMS)
+    page.close()
+    bare = [(kind, t[:80]) for kind, t in named if BARE_ITEM.search(t)]
+    assert not bare, f"article items without 'paper' on {chapter}: {bare[:5]}"
+
+
+# --- the HTML files alone: links and "Next" ------------------------------
+
+
+class _Anchors(HTMLParser):
+    """The ids, the hrefs and the prev/next links of one HTML page."""
+
+    def __init__(self):
+        super().__init__()
+        self.ids, self.hrefs, self.nav = set(), [], {}
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if "id" in a:
+            self.ids.add(a["id"])
+        if tag == "a" and a.get("href"):
+            self.hrefs.append(a["href"])
+            for cls in ("left-prev", "right-next"):
+                if cls in (a.get("class") or "").split():
+                    self.nav[cls] = a["href"]
+
+
+def _parse(path):
+    parser = _Anchors()
+    parser.feed(path.read_text(encoding="utf-8"))
+    return parser
+
+
+@pytest.fixture(scope="module")
+def pages(built_book):
+    assert built_book.returncode == 0, built_book.log[-3000:]
+    html = built_book.html
+    return html, {
+        p.relative_to(html).as_posix(): _parse(p)
+        for p in html.rglob("*.html")
+        if "_static" not in p.parts and "_sources" not in p.parts
+    }
+
+
+def test_every_internal_link_of_every_page_resolves(pages):
+    """Every page of the build, the API's generated pages included: file and anchor exist."""
+    html, parsed = pages
+    broken = []
+    for name, page in parsed.items():
+        for href in page.hrefs:
+            url = urlparse(href)
+            if url.scheme or url.netloc or href.startswith("mailto:"):
+                continue
+            target = (
+                name
+                if not url.path
+                else os.path.normpath(os.path.join(os.path.dirname(name), url.path))
+            )
+            if not target.endswith(".html"):
+                continue
+            if target not in parsed:
+                broken.append((name, href))
+            elif url.fragment and url.fragment not in parsed[target].ids:
+                broken.append((name, href))
+    assert not broken, f"{len(broken)} broken internal links: {broken[:10]}"
+
+
+def _is_api(name: str) -> bool:
+    return name == "api.html" or name.startswith("_autosummary/")
+
+
+def test_next_walks_the_reading_path_and_never_enters_the_api(pages):
+    """From the introduction, "Next" visits the reading path in order, then stops."""
+    html, parsed = pages
+    path = [f"{c}.html" for c in reading_path()]
+    walked, here = [path[0]], path[0]
+    while "right-next" in parsed[here].nav and len(walked) <= len(parsed):
+        href = parsed[here].nav["right-next"]
+        here = os.path.normpath(os.path.join(os.path.dirname(here), href.split("#")[0]))
+        assert not _is_api(here), f"Next from {walked[-1]} enters the API: {here}"
+        walked.append(here)
+    assert walked == path
+
+
+def test_the_api_pages_link_back_to_no_chapter_with_previous(pages):
+    html, parsed = pages
+    crossing = []
+    for name, page in parsed.items():
+        if not _is_api(name):
+            continue
+        for key, href in page.nav.items():
+            target = os.path.normpath(os.path.join(os.path.dirname(name), href))
+            if not _is_api(target.split("#")[0]):
+                crossing.append((name, key, href))
+    assert not crossing, f"API pages linking into the chapters: {crossing[:5]}"
+
+
+def test_every_chapter_of_the_reading_path_ends_with_a_link_to_the_next(pages):
+    html, parsed = pages
+    path = reading_path()
+    missing = []
+    for here, nxt in zip(path, path[1:]):
+        text = (html / f"{here}.html").read_text(encoding="utf-8")
+        m = re.search(r'<p class="tspaper-next">.*?href="([^"]+)"', text, re.S)
+        if m is None or m.group(1).split("#")[0] != f"{nxt}.html":
+            missing.append(here)
+    assert not missing, f"chapters without a link to the next: {missing}"
+
+
+def test_the_status_page_lists_the_chapters_in_reading_order_without_emoji(pages):
+    html, parsed = pages
+    text = (html / "status.html").read_text(encoding="utf-8")
+    assert "✅" not in text and "❌" not in text
+    linked = [
+        h[: -len(".html")]
+        for h in re.findall(
+            r'<a class="reference internal" href="([\w/.-]+\.html)"', text
+        )
+    ]
+    executed = [c for c in reading_path() if c in linked]
+    order = [c for c in dict.fromkeys(linked) if c in executed]
+    assert order == executed and len(executed) >= 5

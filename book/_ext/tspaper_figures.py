@@ -1,7 +1,8 @@
 """The book's figure style in every chapter, without a line in the chapters.
 
-``tspaper.arm.plotting.STYLE`` is written to a ``matplotlibrc`` in the build
-folder, and ``MATPLOTLIBRC`` names it, when the build starts. The kernels
+``tspaper.arm.plotting.STYLE``, with the figure hook that reports text too
+small to read (``check_text_size``), is written to a ``matplotlibrc`` in the
+build folder, and ``MATPLOTLIBRC`` names it, when the build starts. The kernels
 that execute the chapters are started by this process and inherit the
 variable, so matplotlib reads the style when a chapter imports it. The
 execution cache is keyed on the package's sources
@@ -13,6 +14,10 @@ import os
 from pathlib import Path
 
 from tspaper.arm.plotting import STYLE
+
+#: The style, and the check of every figure's text size
+#: (:func:`tspaper.arm.plotting.check_text_size`), for the chapters.
+BOOK_RC = {**STYLE, "figure.hooks": "tspaper.arm.plotting:check_text_size"}
 
 
 def rc_line(key: str, value) -> str:
@@ -32,7 +37,7 @@ def _write_style(app, config):
     folder = Path(app.outdir).parent / "matplotlib"
     folder.mkdir(parents=True, exist_ok=True)
     rc = folder / "matplotlibrc"
-    rc.write_text("\n".join(rc_line(k, v) for k, v in STYLE.items()) + "\n")
+    rc.write_text("\n".join(rc_line(k, v) for k, v in BOOK_RC.items()) + "\n")
     os.environ["MATPLOTLIBRC"] = str(rc)
 
 

@@ -24,6 +24,8 @@ __all__ = [
     "legend_outside",
     "draw_disk",
     "smallest_text_px",
+    "MIN_TEXT_PX",
+    "check_text_size",
     "animation_html",
     "draw_arm",
     "ellipse_projection",
@@ -166,6 +168,38 @@ def smallest_text_px(fig, column_px: float = COLUMN_PX) -> float:
     return min(sizes) / 72 * _CSS_DPI * scale if sizes else float("inf")
 
 
+#: The smallest text a figure may show at its displayed size (CSS px).
+MIN_TEXT_PX = 9.0
+#: The start of the message of :func:`check_text_size` (the browser tests look for it).
+TEXT_SIZE_MESSAGE = "tspaper figure check:"
+
+
+def check_text_size(fig) -> None:
+    """Report on stderr, once, if ``fig`` shows text under :data:`MIN_TEXT_PX` when drawn.
+
+    A matplotlib figure hook (rcParam ``figure.hooks``): the book's build
+    installs it in every chapter (``book/_ext/tspaper_figures.py``), so a
+    figure with too small text prints a message into its cell's output,
+    which the browser tests find. Checked from the figure objects, at the
+    size :func:`smallest_text_px` computes.
+    """
+    import sys
+
+    def _check(event):
+        if getattr(fig, "_tspaper_text_checked", False):
+            return
+        fig._tspaper_text_checked = True
+        px = smallest_text_px(fig)
+        if px < MIN_TEXT_PX:
+            print(
+                f"{TEXT_SIZE_MESSAGE} text of {px:.1f} px at the displayed size "
+                f"(under {MIN_TEXT_PX:g} px)",
+                file=sys.stderr,
+            )
+
+    fig.canvas.mpl_connect("draw_event", _check)
+
+
 def draw_arm(ax, q, params, *, color="C0", label=None, frame=True):
     """Draw the two links at joint angles ``q`` on a matplotlib axis.
 
@@ -210,14 +244,14 @@ def ellipse_projection(X, level: float, idx=(0, 1), n: int = 200):
 
 
 def animate_arms(
-    results: dict, params, path_xy, frames: int = 60, dpi: int = 160, ncols: int = 2
+    results: dict, params, path_xy, frames: int = 60, dpi: int = 200, ncols: int = 2
 ):
     """Animate the arm under each controller, one panel per controller.
 
     ``results`` maps names to :class:`tspaper.arm.simulate.SimResult`;
     ``path_xy`` (N, 2) is the desired tip path. The panels stand in a grid
-    of ``ncols`` columns, 7 in wide, drawn at ``dpi`` (1.5 times the column's
-    pixels at 160). Returns a matplotlib ``FuncAnimation``; embed it with
+    of ``ncols`` columns, 7 in wide, drawn at ``dpi`` (about twice the
+    column's pixels at 200). Returns a matplotlib ``FuncAnimation``; embed it with
     :func:`animation_html`, which works offline.
     """
     import matplotlib.pyplot as plt
