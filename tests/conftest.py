@@ -23,6 +23,20 @@ def rng():
 
 @pytest.fixture(scope="session")
 def built_book(tmp_path_factory):
-    from .book_build import build
+    """The book built afresh, or the build named by TSPAPER_BUILT_BOOK (its html folder).
 
+    TSPAPER_BUILT_BOOK lets the browser checks run on a book built once
+    (``jupyter-book build book/`` writes ``_build/html``) instead of
+    building it again.
+    """
+    import os
+    from pathlib import Path
+
+    from .book_build import Build, build
+
+    if os.environ.get("TSPAPER_BUILT_BOOK"):
+        html = Path(os.environ["TSPAPER_BUILT_BOOK"])
+        if not (html / "index.html").is_file() and not (html / "intro.html").is_file():
+            pytest.fail(f"TSPAPER_BUILT_BOOK={html} holds no built book")
+        return Build(0, "", html)
     return build(tmp_path_factory.mktemp("book"))
