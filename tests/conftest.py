@@ -23,7 +23,7 @@ def rng():
 
 @pytest.fixture(scope="session")
 def built_book(tmp_path_factory):
-    """The book built afresh, or the build named by TSPAPER_BUILT_BOOK (its html folder).
+    """Build the book afresh, or return the build TSPAPER_BUILT_BOOK names (its html).
 
     TSPAPER_BUILT_BOOK lets the browser checks run on a book built once
     (``jupyter-book build book/`` writes ``_build/html``) instead of

@@ -37,7 +37,9 @@ def _write_style(app, config):
     folder = Path(app.outdir).parent / "matplotlib"
     folder.mkdir(parents=True, exist_ok=True)
     rc = folder / "matplotlibrc"
-    rc.write_text("\n".join(rc_line(k, v) for k, v in BOOK_RC.items()) + "\n")
+    rc.write_text(
+        "\n".join(rc_line(k, v) for k, v in BOOK_RC.items()) + "\n"
+    )
     os.environ["MATPLOTLIBRC"] = str(rc)
 
 
