@@ -24,7 +24,7 @@ def _toc() -> dict:
 
 
 def parts() -> list[tuple[str | None, list[str]]]:
-    """The parts of ``_toc.yml`` as (caption, files); one untitled part without parts."""
+    """Return the parts of ``_toc.yml`` as (caption, files); one untitled part if none."""
     toc = _toc()
     if "parts" in toc:
         return [
@@ -39,12 +39,12 @@ API_PART = "API reference"
 
 
 def chapters() -> list[str]:
-    """Every page of the table of contents, the root first, in reading order."""
+    """Return every page of the table of contents, the root first, in order."""
     return [_toc()["root"]] + [f for _, files in parts() for f in files]
 
 
 def reading_path() -> list[str]:
-    """The pages a reader walks with "Next": everything but the API part."""
+    """Return the pages a reader walks with "Next": all but the API part."""
     return [_toc()["root"]] + [
         f for caption, files in parts() if caption != API_PART for f in files
     ]
