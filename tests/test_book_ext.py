@@ -138,3 +138,57 @@ def test_a_directory_without_mathjax_is_refused(project, tmp_path):
     proc = _build(project, tmp_path / "out", str(tmp_path))
     assert proc.returncode != 0
     assert "has no tex-mml-chtml.js" in proc.stderr
+
+
+NAV_CONF = f"""
+import sys
+sys.path.insert(0, {str(BOOK / "_ext")!r})
+extensions = ["myst_nb", "tspaper_navigation"]
+html_theme = "sphinx_book_theme"
+nb_execution_mode = "off"
+"""
+
+NAV_PAGES = {
+    "index.md": "# Intro\n\n```{toctree}\n:caption: Audit\na\nb\n```\n\n"
+    "```{toctree}\n:caption: API reference\napi\n```\n",
+    "a.md": "# Chapter A\n\nText.\n",
+    "b.md": "# Chapter B\n\nThe last chapter.\n",
+    "api.md": "# API reference\n\n```{toctree}\n_autosummary/x\n```\n",
+    "_autosummary/x.md": "# x\n\nA module page.\n",
+}
+
+
+@pytest.fixture(scope="module")
+def navigation(tmp_path_factory):
+    src = tmp_path_factory.mktemp("nav")
+    (src / "conf.py").write_text(NAV_CONF)
+    for name, text in NAV_PAGES.items():
+        (src / name).parent.mkdir(parents=True, exist_ok=True)
+        (src / name).write_text(text)
+    proc = _build(src, src / "_out", None)
+    assert proc.returncode == 0, proc.stderr
+    return src / "_out"
+
+
+def _nav(html: str, cls: str) -> str | None:
+    m = re.search(rf'<a class="{cls}"\s+href="([^"]+)"', html)
+    return m.group(1) if m else None
+
+
+def test_next_from_the_last_chapter_does_not_enter_the_api(navigation):
+    assert _nav((navigation / "a.html").read_text(), "right-next") == "b.html"
+    assert _nav((navigation / "b.html").read_text(), "right-next") is None
+
+
+def test_the_api_page_has_no_previous_link_into_the_chapters(navigation):
+    html = (navigation / "api.html").read_text()
+    assert _nav(html, "left-prev") is None
+    assert _nav(html, "right-next") == "_autosummary/x.html"
+
+
+def test_each_chapter_ends_with_a_link_to_the_next_and_the_last_with_none(navigation):
+    link = re.compile(r'<p class="tspaper-next">Next: <a [^>]*href="([^"]+)"')
+    assert link.findall((navigation / "index.html").read_text()) == ["a.html"]
+    assert link.findall((navigation / "a.html").read_text()) == ["b.html"]
+    assert link.findall((navigation / "b.html").read_text()) == []
+    assert link.findall((navigation / "api.html").read_text()) == []
