@@ -165,3 +165,8 @@ def test_monte_carlo_table_rejects_an_unknown_statistic():
 
 def test_the_zero_tolerance_is_stated_and_small():
     assert 0 < ZERO <= 1e-9
+
+
+def test_book_table_gives_the_common_names_their_units():
+    t = book_table(pd.DataFrame({"q1": [0.1], "dq2": [0.2]}))
+    assert list(t.frame.columns) == ["q₁ (rad)", "q̇₂ (rad/s)"]

@@ -22,6 +22,7 @@ __all__ = [
     "BookTable",
     "monte_carlo_table",
     "MC_STATISTICS",
+    "HEADERS",
     "ZERO",
     "broken_latex",
 ]
@@ -172,7 +173,8 @@ def book_table(
     by :func:`typeset` (a power of ten outside 10⁻³…10⁴, 0 at or below the
     column's ``zero`` tolerance); strings are kept. ``columns`` renames the
     columns (name → readable name with its unit, e.g. ``"rmse_q1"`` →
-    ``"RMSE q₁ (rad)"``), ``index`` renames the rows (e.g.
+    ``"RMSE q₁ (rad)"``), after the common names of :data:`HEADERS`
+    (``"q1"`` → ``"q₁ (rad)"``), ``index`` renames the rows (e.g.
     :data:`tspaper.arm.plotting.CONTROLLER_LABELS`). The HTML holds every
     row and column, whatever pandas' display options.
 
@@ -225,6 +227,7 @@ def book_table(
     unknown = [c for c in columns if c not in names]
     if unknown:
         raise ValueError(f"columns to rename not in the table: {unknown}")
+    columns = {k: v for k, v in HEADERS.items() if k in names} | columns
     tolerances = zero if isinstance(zero, Mapping) else {}
     default = ZERO if isinstance(zero, Mapping) else zero
     text = {}
@@ -243,6 +246,21 @@ def book_table(
     if index_name is not None:
         out.index.name = index_name
     return BookTable(out)
+
+
+#: Readable headers, with units, of the column names the package's results
+#: use; :func:`book_table` applies them unless told otherwise.
+HEADERS = {
+    "q1": "q₁ (rad)",
+    "q2": "q₂ (rad)",
+    "dq1": "q̇₁ (rad/s)",
+    "dq2": "q̇₂ (rad/s)",
+    "tau1": "τ₁ (N m)",
+    "tau2": "τ₂ (N m)",
+    "tracking_error": "tracking error (rad)",
+    "peak_torque": "peak torque (N m)",
+    "corrective_effort": "corrective effort (N² m² s)",
+}
 
 
 #: The Monte Carlo statistics of :func:`monte_carlo_table`: key of
