@@ -143,7 +143,7 @@ class BookTable:
         table is wider than the column (``book/_static/tspaper.css``).
         """
         table = self.frame.to_html(
-            classes="dataframe tspaper-data", border=0, escape=True, notebook=False
+            classes="tspaper-data", border=0, escape=True, notebook=False
         )
         return '<div class="tspaper-scroll">' + table + "</div>"
 
