@@ -36,8 +36,10 @@ def test_the_controller_labels_are_the_comparison_families_labels():
         assert plotting.CONTROLLER_LABELS[name] == family.label
 
 
-def test_the_style_saves_at_200_dpi():
-    assert plotting.STYLE["savefig.dpi"] >= 200 and plotting.STYLE["figure.dpi"] >= 200
+def test_the_style_saves_at_200_dpi_and_shows_twice_the_pixels():
+    # Saved at 200 dpi; shown through the "retina" PNG, at twice figure.dpi.
+    assert plotting.STYLE["savefig.dpi"] >= 200
+    assert 2 * plotting.STYLE["figure.dpi"] >= 200
 
 
 def test_the_paper_figures_have_text_of_at_least_9_px_in_the_column():
@@ -96,6 +98,14 @@ def test_a_pole_disk_is_drawn_as_a_circle():
     box = patch.get_window_extent()
     # Equal aspect: the disk's width and height on screen agree to 1 %.
     assert box.width == pytest.approx(box.height, rel=0.01)
+
+
+def test_smallest_text_px_scales_a_wide_figure_to_the_column():
+    fig, ax = plt.subplots(figsize=(2 * plotting.COLUMN_PX / 100, 3))
+    ax.set_xlabel("x", fontsize=12)
+    ax.tick_params(labelsize=10)  # the smallest text, once drawn
+    # 10 pt at 100 px per inch, halved: the figure is twice the column.
+    assert plotting.smallest_text_px(fig) == pytest.approx(10 / 72 * 100 / 2)
 
 
 def test_the_animation_player_loads_nothing_from_the_network():

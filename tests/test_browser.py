@@ -336,9 +336,10 @@ TABLE_TEXT = """() => {
     .forEach(c => {
       if (!c.textContent.trim()) return;
       const s = getComputedStyle(c);
-      out.push({text: c.textContent.trim().slice(0, 40),
+      out.push({text: c.textContent.trim(),
                 size: parseFloat(s.fontSize), weight: parseInt(s.fontWeight),
-                colour: s.color, opacity: parseFloat(s.opacity)});
+                colour: s.color, opacity: parseFloat(s.opacity),
+                clipped: s.textOverflow === 'ellipsis' && c.scrollWidth > c.clientWidth});
     });
   return out;
 }"""
@@ -346,13 +347,26 @@ TABLE_TEXT = """() => {
 
 @pytest.mark.parametrize("chapter", chapters())
 def test_table_text_is_at_least_13_px_of_normal_weight_and_never_cut(site, chapter):
-    """Every non-empty table cell: font ≥ 13 px, weight ≥ 400, opaque, no "…"."""
+    """Every non-empty table cell: font ≥ 13 px, weight ≥ 400, opaque, not cut.
+
+    Cut: a cell that pandas truncated (its text "..." or "…" for the rows or
+    columns left out, or ending in "..." for a long string) or that CSS
+    clips with an ellipsis. A "…" inside a text (a range, z1…z11) is text.
+    """
     page = _open(site, chapter, 1300)
     cells = page.evaluate(TABLE_TEXT)
     page.close()
+    for c in cells:
+        c["text"] = c["text"][:50]
     small = [c for c in cells if c["size"] < TABLE_MIN_PX]
     light = [c for c in cells if c["weight"] < TABLE_MIN_WEIGHT or c["opacity"] < 1]
-    cut = [c for c in cells if "…" in c["text"] or c["text"] in ("...", "⋮")]
+    cut = [
+        c
+        for c in cells
+        if c["text"] in ("...", "…", "⋮", "⋯")
+        or c["text"].endswith("...")
+        or c["clipped"]
+    ]
     assert not small, f"table text under {TABLE_MIN_PX} px on {chapter}: {small[:3]}"
     assert not light, f"light table text on {chapter}: {light[:3]}"
     assert not cut, f"table cells cut with an ellipsis on {chapter}: {cut[:3]}"
@@ -368,7 +382,9 @@ FIGURE_MIN_PX = 9.0
 RASTER = """() => Array.from(document.querySelectorAll('article.bd-article img'))
   .filter(i => !/\\.svg($|\\?)|^data:image\\/svg/.test(i.getAttribute('src') || ''))
   .map(i => ({src: (i.getAttribute('src') || '').slice(0, 60),
-              natural: i.naturalWidth, shown: i.getBoundingClientRect().width}))
+              natural: i.naturalWidth, shown: i.getBoundingClientRect().width,
+              aspect: i.naturalHeight / i.naturalWidth,
+              shownAspect: i.getBoundingClientRect().height / i.getBoundingClientRect().width}))
   .filter(i => i.shown > 0)"""
 
 
@@ -442,12 +458,13 @@ PHONE = 390
 PHONE_OVERFLOWS = """(scroll) => {
   document.querySelectorAll('details').forEach(d => { d.open = true; });
   const vw = document.documentElement.clientWidth;
+  // Inside a wrapper that scrolls sideways and itself fits the window.
   const scrolls = e => {
     for (let a = e.parentElement; a && a !== document.body; a = a.parentElement) {
       const s = getComputedStyle(a);
       if (a.classList.contains(scroll) || ['auto', 'scroll'].includes(s.overflowX)) {
         const r = a.getBoundingClientRect();
-        return r.left >= -1 && r.right <= vw + 1;
+        if (r.left >= -1 && r.right <= vw + 1) return true;
       }
     }
     return false;
@@ -463,6 +480,8 @@ PHONE_OVERFLOWS = """(scroll) => {
   };
   const found = [];
   document.querySelectorAll('article.bd-article *').forEach(e => {
+    // MathJax's copy for screen readers is clipped to nothing.
+    if (e.closest('mjx-assistive-mml')) return;
     const r = e.getBoundingClientRect();
     if (!r.width || (r.left >= -1 && r.right <= vw + 1)) return;
     if (scrolls(e) || hidden(e)) return;
@@ -483,18 +502,23 @@ def test_nothing_is_wider_than_a_phone_outside_scroll_wrappers(site, chapter):
 
     An element may be wider than the window only inside a wrapper that
     scrolls (class ``tspaper-scroll``, or ``overflow-x: auto``/``scroll``)
-    and itself fits. 1 px is allowed for rounding. Saves the screenshots
-    of every chapter at 1300 and 390 px.
+    and itself fits. 1 px is allowed for rounding. Images scaled down to
+    the window keep their aspect ratio. Saves the screenshots of every
+    chapter at 1300 and 390 px.
     """
     page = _open(site, chapter, PHONE)
     page.wait_for_timeout(200)
     SHOTS.mkdir(parents=True, exist_ok=True)
     page.screenshot(path=str(SHOTS / f"{chapter}-390px.png"), full_page=True)
     result = page.evaluate(PHONE_OVERFLOWS, SCROLL_INTENDED)
+    images = page.evaluate(RASTER)
     page.close()
     wide = _open(site, chapter, 1300)
     wide.screenshot(path=str(SHOTS / f"{chapter}-1300px.png"), full_page=True)
     wide.close()
+    # Scaled-down images keep their aspect ratio (to 2 %): a circle stays round.
+    squashed = [i for i in images if abs(i["shownAspect"] / i["aspect"] - 1) > 0.02]
+    assert not squashed, f"images distorted at {PHONE} px on {chapter}: {squashed[:3]}"
     assert result["page"] <= result["viewport"] + 1, (
         f"{chapter} is {result['page']} px wide at {PHONE} px: {result['found'][:5]}"
     )

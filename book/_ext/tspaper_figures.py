@@ -1,7 +1,8 @@
 """The book's figure style in every chapter, without a line in the chapters.
 
-``tspaper.arm.plotting.STYLE``, with the figure hook that reports text too
-small to read (``check_text_size``), is written to a ``matplotlibrc`` in the
+``tspaper.arm.plotting.STYLE``, with the figure hooks that select the
+inline backend's "retina" PNG (``inline_retina``) and report text too small
+to read (``check_text_size``), is written to a ``matplotlibrc`` in the
 build folder, and ``MATPLOTLIBRC`` names it, when the build starts. The kernels
 that execute the chapters are started by this process and inherit the
 variable, so matplotlib reads the style when a chapter imports it. The
@@ -15,9 +16,16 @@ from pathlib import Path
 
 from tspaper.arm.plotting import STYLE
 
-#: The style, and the check of every figure's text size
-#: (:func:`tspaper.arm.plotting.check_text_size`), for the chapters.
-BOOK_RC = {**STYLE, "figure.hooks": "tspaper.arm.plotting:check_text_size"}
+#: The style, the "retina" PNG format of the inline backend
+#: (:func:`tspaper.arm.plotting.inline_retina`) and the check of every
+#: figure's text size (:func:`tspaper.arm.plotting.check_text_size`).
+BOOK_RC = {
+    **STYLE,
+    "figure.hooks": (
+        "tspaper.arm.plotting:inline_retina",
+        "tspaper.arm.plotting:check_text_size",
+    ),
+}
 
 
 def rc_line(key: str, value) -> str:

@@ -26,6 +26,7 @@ __all__ = [
     "smallest_text_px",
     "MIN_TEXT_PX",
     "check_text_size",
+    "inline_retina",
     "animation_html",
     "draw_arm",
     "ellipse_projection",
@@ -40,11 +41,13 @@ __all__ = [
 ]
 
 
-#: The book's figure style (matplotlib rcParams). PNG at 200 dpi, so that a
-#: figure of the column's width has twice the pixels of its display; text of
-#: at least 10 pt at the drawn size (:func:`smallest_text_px` checks a figure).
+#: The book's figure style (matplotlib rcParams). Figures are drawn at 100
+#: dpi and shown in the book at 100 CSS px per inch, with a PNG of twice
+#: those pixels (200 dpi, the inline backend's "retina" format, which
+#: :func:`inline_retina` selects); saved figures are at 200 dpi. Text of at
+#: least 11 pt (:func:`smallest_text_px` checks a figure).
 STYLE = {
-    "figure.dpi": 200,
+    "figure.dpi": 100,
     "savefig.dpi": 200,
     "figure.figsize": (7.0, 3.6),
     "font.size": 12,
@@ -60,11 +63,10 @@ STYLE = {
     "axes.spines.top": False,
     "axes.spines.right": False,
 }
-#: Width (CSS px) of the book's content column at a 1300 px window: figures
-#: wider than this are scaled down to it (the browser tests measure it).
-COLUMN_PX = 760
-#: CSS pixels per inch.
-_CSS_DPI = 96
+#: Width (CSS px) of an image in the book's content column at a 1300 px
+#: window (measured: the column is 704 px, a cell output 688 px); wider
+#: figures are scaled down to it.
+COLUMN_PX = 688
 
 #: Readable controller names, for figures and tables alike: the fair
 #: comparison's families (:data:`tspaper.arm.comparison.FAMILIES`) and the
@@ -149,14 +151,18 @@ def draw_disk(ax, centre: float, radius: float, **kwargs):
     return patch
 
 
-def smallest_text_px(fig, column_px: float = COLUMN_PX) -> float:
+def smallest_text_px(fig, column_px: float = COLUMN_PX, draw: bool = True) -> float:
     """Return the size (CSS px) of the smallest visible text of ``fig`` as displayed.
 
-    The book shows a figure at its size in CSS pixels (inches × 96), scaled
-    down to the column when wider than ``column_px``; a text of s points
-    is then s / 72 × 96 px times that scale. Empty texts are ignored.
+    The book shows a figure at ``fig.dpi`` CSS px per inch (100 in the
+    book's style: its "retina" PNG has twice those pixels), scaled down to
+    the column when wider than ``column_px``; a text of s points is then
+    s / 72 × dpi px times that scale. Empty texts are ignored. The figure
+    is drawn first (``draw``), so that tick labels have their text.
     """
-    width_px = fig.get_figwidth() * _CSS_DPI
+    if draw:
+        fig.draw_without_rendering()
+    width_px = fig.get_figwidth() * fig.dpi
     scale = min(1.0, column_px / width_px) if width_px > 0 else 1.0
     sizes = [
         t.get_fontsize()
@@ -165,7 +171,32 @@ def smallest_text_px(fig, column_px: float = COLUMN_PX) -> float:
         )
         if t.get_visible() and t.get_text().strip()
     ]
-    return min(sizes) / 72 * _CSS_DPI * scale if sizes else float("inf")
+    return min(sizes) / 72 * fig.dpi * scale if sizes else float("inf")
+
+
+_RETINA = []
+
+
+def inline_retina(fig) -> None:
+    """Figure hook: in a Jupyter kernel, show figures as PNG of twice their pixels.
+
+    Selects the inline backend's "retina" format once (a PNG at twice the
+    figure's dpi, displayed at its dpi), so that images are sharp on a
+    high-DPI screen and shown at their drawn size. The book's build installs
+    it (``book/_ext/tspaper_figures.py``); outside a kernel it does nothing.
+    """
+    if _RETINA:
+        return
+    try:
+        from IPython import get_ipython
+        from matplotlib_inline.backend_inline import set_matplotlib_formats
+    except ImportError:
+        return
+    shell = get_ipython()
+    if shell is None or not hasattr(shell, "kernel"):
+        return
+    set_matplotlib_formats("retina")
+    _RETINA.append(True)
 
 
 #: The smallest text a figure may show at its displayed size (CSS px).
@@ -189,7 +220,7 @@ def check_text_size(fig) -> None:
         if getattr(fig, "_tspaper_text_checked", False):
             return
         fig._tspaper_text_checked = True
-        px = smallest_text_px(fig)
+        px = smallest_text_px(fig, draw=False)  # drawn: this is its draw event
         if px < MIN_TEXT_PX:
             print(
                 f"{TEXT_SIZE_MESSAGE} text of {px:.1f} px at the displayed size "

@@ -36,9 +36,9 @@ table.scorecard th, table.scorecard td { padding: .35em .5em; border-bottom: 1px
                                          vertical-align: top; text-align: left;
                                          overflow-wrap: normal; word-break: normal; }
 table.scorecard tr.sc-group th { padding-top: 1em; font-size: 15px; border-bottom: 2px solid #999; }
-table.scorecard td.sc-item { min-width: 10em; }
+table.scorecard td.sc-item { min-width: 8em; }
 table.scorecard td.sc-verdict { white-space: nowrap; }
-table.scorecard td.sc-reason { min-width: 14em; }
+table.scorecard td.sc-reason { min-width: 12em; }
 table.scorecard details { margin-top: .3em; }
 table.scorecard details p { margin: .2em 0; }
 </style>
@@ -125,7 +125,7 @@ def scorecard_html(rows: Sequence[Verdict]) -> str:
         )
     head = "<tr>" + "".join(f"<th>{h}</th>" for h, _ in COLUMNS) + "</tr>"
     return (
-        f'{_CSS}<div class="sc-summary">{strip}</div><div class="sc-wrap">'
+        f'{_CSS}<div class="sc-summary">{strip}</div><div class="sc-wrap tspaper-scroll">'
         f'<table class="scorecard"><thead>{head}</thead>{"".join(groups)}'
         f"</table></div>"
     )
