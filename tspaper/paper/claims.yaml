@@ -16,7 +16,7 @@
 # one copy of every published number; "TABLE4.pid.q1" indexes into a table).
 # `published` is used only for statements, which have no number.
 - id: table1
-  item: Table 1, premise bounds
+  item: paper Table 1, premise bounds
   where: section 4, Table 1
   chapter: tsmodel
   cell: cell-premise-bounds
@@ -25,7 +25,7 @@
   tol: 0.05
   why: the printed z11 < 0 is impossible (det M > 0); pattern explained by the "2 cos q2" typo on a grid
 - id: table2
-  item: Table 2, vertex order
+  item: paper Table 2, vertex order
   where: section 4, Table 2
   chapter: tsmodel
   cell: cell-vertices
@@ -33,7 +33,7 @@
   published: vertices ordered (z5, z10, z11) min before max
   why: our vertex order is built to match, so the check confirms our code, not the article
 - id: table3
-  item: Table 3, memberships pair with Table 2
+  item: paper Table 3, memberships pair with paper Table 2
   where: section 4, Table 3
   chapter: tsmodel
   cell: cell-pairing
@@ -42,7 +42,7 @@
   why: pairs only with mixed weight definitions; inconsistent with eqs. (6) and section 4
   if_false: paper inconsistent
 - id: eq2
-  item: Eq. (2), equations of motion
+  item: paper eq. (2), equations of motion
   where: section 2, eq. (2)
   chapter: model
   cell: cell-eq2
@@ -66,7 +66,7 @@
   published: the 2048-rule model represents the arm exactly in the workspace
   why: max reconstruction error at 10 000 states is rounding
 - id: eq21_covers
-  item: Eq. (21), uncertainty bounds the neglected terms
+  item: paper eq. (21), uncertainty bounds the neglected terms
   where: section 4, eq. (21)
   chapter: tsmodel
   cell: cell-coverage
@@ -74,7 +74,7 @@
   published: DeltaA = H_a Delta W_a covers A(x) - sum h_i A_i
   why: one scalar per row cannot represent independent premise errors
 - id: theorem1
-  item: Theorem 1 feasible on the 8-rule model
+  item: paper Theorem 1 feasible on the 8-rule model
   where: section 3.3 and section 5
   chapter: lmi
   cell: cell-sweep8
@@ -89,7 +89,7 @@
   published: P = P^T > 0
   why: eigenvalues of the printed P
 - id: PF_satisfy
-  item: P and F1..F8 satisfy Theorem 1
+  item: P and F1..F8 satisfy paper Theorem 1
   where: section 5, P and F1..F8
   chapter: lmi
   cell: cell-audit
@@ -97,7 +97,7 @@
   published: the printed P, F solve the LMIs
   why: largest block eigenvalue positive on our model for every multiplier
 - id: table4
-  item: Table 4, RMSE (T-S, PID)
+  item: paper Table 4, RMSE (T-S, PID)
   where: section 5, Table 4
   chapter: simulation
   cell: cell-table4
@@ -106,7 +106,7 @@
   tol: 0.5
   why: timing, friction, PID form and T-S tracking law are not given
 - id: text_pid_q1
-  item: PID q1 RMSE in the text vs Table 4
+  item: PID q1 RMSE in the text vs paper Table 4
   where: section 5, text
   chapter: simulation
   cell: cell-table4
@@ -116,7 +116,7 @@
   tol: 0.01
   why: the text and Table 4 differ by a factor of ten
 - id: fig4_labels
-  item: Fig. 4 labels vs Table 4
+  item: paper Fig. 4 labels vs paper Table 4
   where: section 5, Fig. 4
   chapter: simulation
   cell: cell-table4
@@ -159,35 +159,35 @@
   why: the certified regulator's ultimate bound with Stribeck friction lies outside its guaranteed set
   if_false: not reproducible
 - id: fig2
-  item: Fig. 2, Cartesian path
+  item: paper Fig. 2, Cartesian path
   where: section 5
   chapter: simulation
   cell: cell-figures
   kind: figure
   depends_on: path_coincides
 - id: fig3
-  item: Fig. 3, RMSE of joint angles
+  item: paper Fig. 3, RMSE of joint angles
   where: section 5
   chapter: simulation
   cell: cell-figures
   kind: figure
   depends_on: table4
 - id: fig4
-  item: Fig. 4, RMSE of joint velocities
+  item: paper Fig. 4, RMSE of joint velocities
   where: section 5
   chapter: simulation
   cell: cell-figures
   kind: figure
   depends_on: fig4_labels
 - id: fig5_8
-  item: Figs. 5-8, joint angles and errors
+  item: paper Figs. 5-8, joint angles and errors
   where: section 5
   chapter: simulation
   cell: cell-figures
   kind: figure
   depends_on: ts_beats_pid
 - id: fig9_12
-  item: Figs. 9-12, joint velocities and errors
+  item: paper Figs. 9-12, joint velocities and errors
   where: section 5
   chapter: simulation
   cell: cell-figures
