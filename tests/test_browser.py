@@ -544,7 +544,8 @@ def test_the_scorecard_shows_every_verdict_at_390_px(site):
 
 #: An article item named without "paper": Table 1, Fig. 2, eq. (21), Theorem 1.
 BARE_ITEM = re.compile(
-    r"(?<!paper )(?<!paper's )\b(Tables?|Figs?\.|Figures?|[Ee]qs?\.|Theorem)\s*\(?\d"
+    r"(?<![Pp]aper )(?<![Pp]aper['’]s )"
+    r"\b(Tables?|Figs?\.|Figures?|[Ee]qs?\.|Theorem)\s*\(?\d"
 )
 
 NAMED_ITEMS = """() => {
