@@ -26,8 +26,10 @@ from sphinx.util import logging
 
 logger = logging.getLogger(__name__)
 
-#: Chapters that start after all the others have finished.
-LAST = ("scorecard", "status")
+#: Chapters that start after all the others have finished: they read the
+#: results the others computed (the scorecard, the introduction's findings,
+#: the conclusions) or report on them (the status page).
+LAST = ("scorecard", "intro", "conclusions", "status")
 #: Rough execution time of each chapter (s), to start the longest first.
 EXPECTED_SECONDS = {
     "comparison": 90,
