@@ -6,6 +6,7 @@ These tests check the computation, never which controller wins.
 import numpy as np
 import pytest
 
+from tspaper import cache
 from tspaper.arm import PAPER_PARAMS as P
 from tspaper.arm import batch, controllers, dynamics, simulate
 from tspaper.arm import comparison as cmp
@@ -148,22 +149,65 @@ def test_every_family_builds_and_runs_at_two_knob_values(setup):
         assert res.size == 2 and np.all(np.isfinite(res.rmse)), name
 
 
+@pytest.fixture(scope="module")
+def fair(setup):
+    with cache.disabled():
+        return cmp.fair_comparison(setup)
+
+
 @pytest.mark.slow
-def test_fair_comparison_picks_the_best_point_within_the_budget(setup):
-    fc = cmp.fair_comparison(setup)
-    for n, fr in fc.frontiers.items():
-        fixed = cmp.FAMILIES[n].fixed
-        if fixed is not None:
-            assert fc.knob[n] == pytest.approx(fixed)
-            continue
-        within = fr.cost() <= fc.level
+def test_fair_comparison_reads_every_family_at_its_best_point_within_the_budget(fair):
+    for n, fr in fair.frontiers.items():
+        within = (fr.cost() <= fair.level) & np.isfinite(fr.error)
         if within.any():
-            assert fc.error(n) == pytest.approx(fr.error[within].min())
-            assert fc.runs[n].corrective_effort[0] <= fc.level
-    assert fc.ratio(cmp.REFERENCE_FAMILY) == 1.0
-    summary = cmp.fair_summary(fc)
-    assert summary["effort_level"] == fc.level
+            assert fair.error(n) == pytest.approx(fr.error[within].min())
+            assert fair.runs[n].corrective_effort[0] <= fair.level
+            # Never a point its own family dominates.
+            j = int(np.argmin(np.abs(fr.knob - fair.knob[n])))
+            assert j in fr.front()
+    for n, (knob, run) in fair.given.items():
+        assert knob == pytest.approx(cmp.FAMILIES[n].fixed)
+    ref_knob, ref_run = fair.given[cmp.REFERENCE_FAMILY]
+    assert ref_run.corrective_effort[0] == pytest.approx(fair.level)
+    summary = cmp.fair_summary(fair)
+    assert summary["effort_level"] == fair.level
     assert set(summary["families"]) == set(cmp.FAMILIES)
+
+
+@pytest.mark.slow
+def test_the_gap_factors_multiply_to_the_whole_gap(fair):
+    rows = cmp.gap_decomposition(fair)
+    whole = rows[0]["error"] / rows[-1]["error"]
+    assert np.prod([r["factor"] for r in rows[1:]]) == pytest.approx(whole, rel=1e-12)
+    assert [r["family"] for r in rows] == ["ts", "ts", "ts-err", "ts+I", "pid+FF"]
+
+
+@pytest.mark.slow
+def test_the_best_ts_family_has_the_least_median_frontier_ratio(fair):
+    ratios = cmp.frontier_ratios(fair)
+    best = cmp.best_ts_family(ratios)
+    medians = {
+        n: ratios[n]["corrective_effort"].median
+        for n in cmp.TS_TRACKING_FAMILIES
+        if len(ratios[n]["corrective_effort"].ratio)
+    }
+    assert best in cmp.TS_TRACKING_FAMILIES and medians[best] == min(medians.values())
+    assert set(ratios) == set(cmp.FAMILIES) - {cmp.BASELINE_FAMILY}
+
+
+@pytest.mark.slow
+def test_the_scheduling_check_runs_the_same_gains_three_ways(setup):
+    with cache.disabled():
+        check = cmp.scheduling_check(setup, "ts+I", 1.0)
+    assert set(check.runs) == {"scheduled", "frozen", "decoupled PID+FF"}
+    assert check.certified["scheduled"] is True
+    assert all(np.isfinite(check.error(law)) for law in check.runs)
+    # The decoupled PID uses the diagonal of the frozen gain only.
+    assert check.frozen_gain.shape == (2, 6)
+
+
+def test_refined_grid_adds_the_geometric_midpoints():
+    assert cmp.refined_grid((1.0, 4.0, 16.0)) == (1.0, 2.0, 4.0, 8.0, 16.0)
 
 
 def test_monte_carlo_runs_every_family_on_the_sample_per_condition(setup):
