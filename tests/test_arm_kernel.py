@@ -20,12 +20,14 @@ from tspaper.arm import comparison as cmp
 from tspaper.arm.friction import DEFAULT_FRICTION, Stribeck
 from tspaper.arm.trajectory import LPath
 from tspaper.paper import audit
+from tspaper.ts.region import Region
 
 pytestmark = pytest.mark.filterwarnings("ignore:Solution may be inaccurate:UserWarning")
 
 SHORT = LPath(t_rest=0.1, t_segment=0.3)  # 1.0 s: rests, stick and slip included
 TINY = LPath(t_rest=0.02, t_segment=0.04)  # for the run without the compiler
 NOISE = simulate.SensorNoise(sigma=(1e-4, 1e-4, 1e-2, 1e-2), seed=3)
+ERRORS = Region(np.array([[-0.02, 0.02]] * 2 + [[-0.2, 0.2]] * 2))  # some runs leave it
 EXACT = {
     "pid",
     "pid+G",
@@ -191,6 +193,7 @@ def test_every_family_in_the_kernel_equals_the_numpy_loop(family, setup):
         noise=setup.noise,
         torque_limit=setup.torque_limit,
         region=setup.certified_region,
+        error_region=ERRORS,
     )
     for f in ("rmse", "effort", "corrective_effort", "peak_torque", "x", "u"):
         if family in EXACT:
