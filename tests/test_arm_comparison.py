@@ -213,13 +213,20 @@ def test_refined_grid_adds_the_geometric_midpoints():
 def test_monte_carlo_runs_every_family_on_the_sample_per_condition(setup):
     sample = cmp.sample_arms(6, seed=1)
     knob = {"pid+FF": 10.0, "ts-old": 1.0}
-    cond = {"1 kHz": (1000.0, True), "250 Hz": (250.0, False)}
-    mc = cmp.monte_carlo(setup, knob, sample, cond)
+    cond = {
+        "1 kHz": (1000.0, True),
+        "1 kHz, no limit": (1000.0, False),
+        "250 Hz": (250.0, False),
+    }
+    with cache.disabled():
+        mc = cmp.monte_carlo(setup, knob, sample, cond)
     for c, (rate, saturate) in cond.items():
         lim = setup.torque_limit if saturate else None
         want = cmp.run_families(setup, knob, sample.arms, rate=rate, torque_limit=lim)
         for n in knob:
+            # The unsaturated run reused from the saturated one is the same bit for bit.
             np.testing.assert_array_equal(mc[c][n].rmse, want[n].rmse)
+            np.testing.assert_array_equal(mc[c][n].saturated, want[n].saturated)
     s = cmp.monte_carlo_summary(mc)
     assert s["1 kHz"]["pid+FF"]["runs"] == 6
     assert 0.0 <= s["250 Hz"]["ts-old"]["within_tolerance"] <= 1.0
@@ -316,3 +323,22 @@ def test_frontier_ratio_refuses_a_bad_range():
     a = _front("a", [1, 2], [1, 0.5])
     with pytest.raises(ValueError, match="budget range"):
         cmp.frontier_ratio(a, a, budget_range=(2.0, 1.0))
+
+
+def test_monte_carlo_runs_a_saturated_family_again_without_the_limits(
+    setup, monkeypatch
+):
+    # Limits low enough that every arm saturates: the unsaturated condition
+    # cannot reuse the saturated run and must equal a run without limits.
+    monkeypatch.setattr(
+        cmp.Setup, "torque_limit", property(lambda self: np.array([1.0, 0.5]))
+    )
+    sample = cmp.sample_arms(4, seed=3)
+    knob = {"pid+FF": 10.0}
+    cond = {"1 kHz": (1000.0, True), "1 kHz, no limit": (1000.0, False)}
+    with cache.disabled():
+        mc = cmp.monte_carlo(setup, knob, sample, cond)
+    assert mc["1 kHz"]["pid+FF"].saturated.all()
+    want = cmp.run_families(setup, knob, sample.arms, rate=1000.0)["pid+FF"]
+    np.testing.assert_array_equal(mc["1 kHz, no limit"]["pid+FF"].rmse, want.rmse)
+    assert not np.array_equal(mc["1 kHz"]["pid+FF"].rmse, want.rmse)

@@ -13,7 +13,7 @@ in one batch (:class:`Stack`).
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, fields, replace
 from functools import cached_property, lru_cache
 
 import numpy as np
@@ -854,19 +854,35 @@ def monte_carlo(
     same noise in every run. Each condition is one stacked batch
     (:func:`run_families`) whose arms the compiled kernel spreads over
     numba's threads (``NUMBA_NUM_THREADS``, by default one per core).
-    Computed once per source version and arguments
-    (:func:`tspaper.cache.cached`).
+
+    An unsaturated condition reuses the saturated run at the same rate for
+    every family none of whose arms ever asked for more than a limit there:
+    the clipping then never acted, so both runs are the same bit for bit
+    (tested). The other families run again without the limits. Computed
+    once per source version and arguments (:func:`tspaper.cache.cached`).
     """
-    return {
-        cond: run_families(
-            setup,
-            knob,
-            sample.arms,
-            rate=rate,
-            torque_limit=setup.torque_limit if saturate else None,
-        )
-        for cond, (rate, saturate) in conditions.items()
-    }
+    out: dict[str, dict[str, BatchResult]] = {}
+    saturated_at: dict[float, dict[str, BatchResult]] = {}
+    order = sorted(conditions, key=lambda c: not conditions[c][1])
+    for cond in order:
+        rate, saturate = conditions[cond]
+        if saturate:
+            out[cond] = run_families(
+                setup, knob, sample.arms, rate=rate, torque_limit=setup.torque_limit
+            )
+            saturated_at.setdefault(float(rate), out[cond])
+            continue
+        done = saturated_at.get(float(rate), {})
+        reuse = {n: r for n, r in done.items() if n in knob and not r.saturated.any()}
+        rest = {n: knob[n] for n in knob if n not in reuse}
+        runs = run_families(setup, rest, sample.arms, rate=rate) if rest else {}
+        out[cond] = {
+            n: replace(reuse[n], saturated=np.zeros_like(reuse[n].saturated))
+            if n in reuse
+            else runs[n]
+            for n in knob
+        }
+    return {cond: out[cond] for cond in conditions}
 
 
 def fair_summary(fc: FairComparison) -> dict:
