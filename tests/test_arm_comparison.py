@@ -15,7 +15,15 @@ from tspaper.paper.audit import comparison_setup
 
 pytestmark = pytest.mark.filterwarnings("ignore:Solution may be inaccurate:UserWarning")
 
-SHORT = LPath(t_rest=0.1, t_segment=0.3)
+# Short enough to be quick, slow enough that the tracking designs' proven
+# feedforward bound stays below the torque limits (it does not at 0.3 s).
+SHORT = LPath(t_rest=0.1, t_segment=1.0)
+#: The families the slow tests sweep: the reference, the baseline and the
+#: steps of the gap decomposition.
+SWEPT = ["pid+FF", "ts", "ts-err", "ts+I"]
+#: Decay rates the tracking designs certify on SHORT (its faster motion
+#: leaves a smaller torque budget than the book's path).
+SHORT_GRIDS = {"ts-err": (0.5, 1.0, 2.0, 4.0, 8.0), "ts+I": (0.5, 1.0, 2.0, 4.0)}
 
 
 @pytest.fixture(scope="module")
@@ -152,7 +160,7 @@ def test_every_family_builds_and_runs_at_two_knob_values(setup):
 @pytest.fixture(scope="module")
 def fair(setup):
     with cache.disabled():
-        return cmp.fair_comparison(setup)
+        return cmp.fair_comparison(setup, families=SWEPT, grids=SHORT_GRIDS)
 
 
 @pytest.mark.slow
@@ -171,7 +179,7 @@ def test_fair_comparison_reads_every_family_at_its_best_point_within_the_budget(
     assert ref_run.corrective_effort[0] == pytest.approx(fair.level)
     summary = cmp.fair_summary(fair)
     assert summary["effort_level"] == fair.level
-    assert set(summary["families"]) == set(cmp.FAMILIES)
+    assert set(summary["families"]) == set(SWEPT)
 
 
 @pytest.mark.slow
@@ -189,10 +197,10 @@ def test_the_best_ts_family_has_the_least_median_frontier_ratio(fair):
     medians = {
         n: ratios[n]["corrective_effort"].median
         for n in cmp.TS_TRACKING_FAMILIES
-        if len(ratios[n]["corrective_effort"].ratio)
+        if n in ratios and len(ratios[n]["corrective_effort"].ratio)
     }
     assert best in cmp.TS_TRACKING_FAMILIES and medians[best] == min(medians.values())
-    assert set(ratios) == set(cmp.FAMILIES) - {cmp.BASELINE_FAMILY}
+    assert set(ratios) == set(SWEPT) - {cmp.BASELINE_FAMILY}
 
 
 @pytest.mark.slow

@@ -646,12 +646,20 @@ def available_families(setup: Setup) -> list[str]:
 
 
 def frontiers(
-    setup: Setup | None = None, families=None, **options
+    setup: Setup | None = None,
+    families=None,
+    grids: Mapping[str, tuple] | None = None,
+    **options,
 ) -> dict[str, Frontier]:
-    """Sweep every family's knob over its grid on the nominal arm (one stacked batch)."""
+    """Sweep every family's knob over its grid on the nominal arm (one stacked batch).
+
+    ``grids`` replaces the grids of the families it names (on another path,
+    say, where a certified family certifies a smaller range).
+    """
     setup = Setup() if setup is None else setup
     names = available_families(setup) if families is None else list(families)
-    picks = {n: FAMILIES[n].grid for n in names}
+    grids = {} if grids is None else dict(grids)
+    picks = {n: tuple(grids.get(n, FAMILIES[n].grid)) for n in names}
     runs = run_families(setup, picks, **options)
     return {n: Frontier(n, np.asarray(picks[n], float), runs[n]) for n in names}
 
