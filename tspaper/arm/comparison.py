@@ -1232,7 +1232,7 @@ def gap_decomposition(fair: FairComparison, integral: str = "ts+I") -> list[dict
     3. integral action: the same with ∫e (``integral``).
 
     Returns one dict per row: ``step``, ``family``, ``knob``, ``error`` (rad)
-    and ``factor`` (error before / error after; the first row's is None), then
+    and ``factor`` (error before / error after; the first row's is nan), then
     the baseline's row, whose factor is the remaining ratio.
     """
     old_knob, old_run = fair.given[REFERENCE_FAMILY]
@@ -1242,7 +1242,7 @@ def gap_decomposition(fair: FairComparison, integral: str = "ts+I") -> list[dict
             "family": REFERENCE_FAMILY,
             "knob": old_knob,
             "error": float(tracking_error(old_run.rmse[0])),
-            "factor": None,
+            "factor": float("nan"),
         }
     ]
     for step, family in (

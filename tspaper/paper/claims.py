@@ -325,7 +325,7 @@ THEOREM1_RUNS = (
     ("tuan", "rigorous"),
     ("kim-lee", "paper"),
     ("liu-zhang", "paper"),
-    ("polya-2", "paper"),
+    ("polya-1", "paper"),
 )
 
 
