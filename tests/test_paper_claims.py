@@ -135,6 +135,11 @@ def _check_results(path, arms):
     assert all((path / f).stat().st_size > 10_000 for f in results["figures"])
     fair, mc = results["fair_comparison"], results["monte_carlo"]
     assert set(fair["families"]) == set(mc["1 kHz, saturated"])
+    assert fair["best_ts_family"] in fair["families"]
+    for name, f in fair["families"].items():
+        if name != fair["baseline"]:
+            r = f["frontier_ratio"]["corrective_effort"]
+            assert r["min"] <= r["median"] <= r["max"], name
     assert all(
         len(f["frontier"]["knob"]) == len(f["frontier"]["tracking_error"])
         for f in fair["families"].values()

@@ -894,7 +894,14 @@ def monte_carlo(
 
 
 def fair_summary(fc: FairComparison) -> dict:
-    """JSON-ready digest of a :class:`FairComparison` (``results.json``, the book's tables)."""
+    """JSON-ready digest of a :class:`FairComparison` (``results.json``, the book's tables).
+
+    Per family: its label, knowledge, knob, operating point (the best
+    Pareto point within the budget) with its RMSEs and costs, every frontier
+    point, and its frontier ratio to :data:`BASELINE_FAMILY` against each
+    cost (:func:`frontier_ratios`: the budget range and the min, median and
+    max ratio).
+    """
     fams = {}
     for n, r in fc.runs.items():
         fr = fc.frontiers[n]
@@ -924,7 +931,18 @@ def fair_summary(fc: FairComparison) -> dict:
                 "pareto": on_front.tolist(),
             },
         }
-    return {"effort_level": fc.level, "reference": REFERENCE_FAMILY, "families": fams}
+    ratios = frontier_ratios(fc)
+    for n, per in ratios.items():
+        fams[n]["frontier_ratio"] = {k: r.summary() for k, r in per.items()}
+    return {
+        "effort_level": fc.level,
+        "reference": REFERENCE_FAMILY,
+        "baseline": BASELINE_FAMILY,
+        "best_ts_family": best_ts_family(ratios)
+        if any(n in ratios for n in TS_TRACKING_FAMILIES)
+        else None,
+        "families": fams,
+    }
 
 
 def monte_carlo_summary(
