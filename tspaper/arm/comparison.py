@@ -96,8 +96,9 @@ CONDITIONS = {
     "250 Hz, saturated": (250.0, True),
 }
 #: Plant step (s) in every condition: the RK4 step does not change with the rate. With
-#: sensor noise the torque jumps at every sample and joints stick and slip more often;
-#: 1 ms then moves the RMSE by up to 4 %, 0.5 ms by less than 1 % (comparison chapter).
+#: sensor noise the torque jumps at every sample and joints stick and slip more often.
+#: Halving 0.5 ms moves the operating points' tracking errors by at most a few per
+#: cent, most for the smallest errors (the comparison chapter's convergence check).
 PLANT_STEP = 5e-4
 #: Measurement noise of the comparison: the quantisation noise of a 16-bit encoder
 #: (2π/2¹⁶/√12 rad) on the angles, and 0.01 rad/s on a filtered velocity estimate.
