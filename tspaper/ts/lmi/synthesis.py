@@ -71,10 +71,13 @@ __all__ = [
 # here under their old names (``from .synthesis import InfeasibleLMI`` works).
 
 #: Solvers tried, in order, after a numerical failure (those installed, other than
-#: the problem's own), and the options they run with.
+#: the problem's own), and the options they run with. SCS is capped at 10 000
+#: iterations: a retry that fails then costs seconds, not the half minute of
+#: 100 000 (measured on the book's legacy-design bisection, where no retry rescued a
+#: point); a point it returns is re-checked in numpy like any other.
 FALLBACK_SOLVERS = ("CLARABEL", "SCS")
 FALLBACK_OPTIONS = {
-    "SCS": {"eps_abs": 1e-9, "eps_rel": 1e-9, "max_iters": 100_000},
+    "SCS": {"eps_abs": 1e-9, "eps_rel": 1e-9, "max_iters": 10_000},
     "CLARABEL": {},
 }
 
