@@ -694,11 +694,17 @@ class FairComparison:
     reference: object = None
     given: dict = field(default_factory=dict)
 
-    def tip_deviation(self, family: str, params: RobotParams = PAPER_PARAMS) -> float:
-        """Largest distance (m) between the tip and the reference tip at the operating point."""
+    def tip_deviation(
+        self, family: str, params: RobotParams = PAPER_PARAMS, run=None
+    ) -> float:
+        """Largest distance (m) between the tip and the reference tip.
+
+        At the family's operating point, or along ``run`` (a batch of one
+        with its trajectory, such as :meth:`Frontier.point`).
+        """
         from .kinematics import tip_position
 
-        x = self.runs[family].x[:, 0]
+        x = (self.runs[family] if run is None else run).x[:, 0]
         return float(
             np.linalg.norm(
                 tip_position(x[:, :2], params) - tip_position(self.reference.q, params),

@@ -528,23 +528,31 @@ def fair_items(fair, params) -> tuple[str, dict[str, dict]]:
     claim holds for it against :data:`FAIR_BASELINE`), ``plain`` (the same
     against the article's plain PID) and ``detail``, which states the
     frontier ratio range. ``ts_beats_pid`` holds if the T-S frontier lies
-    below the baseline's at every budget where both were swept;
-    ``path_coincides`` if, at the budget, the T-S tip deviation is below a
-    tenth of the baseline's; ``velocity_similar`` if the velocity RMSEs at
-    the budget are within a factor of 2.
+    below the baseline's at every budget where both were swept. The other
+    two compare the T-S law at its operating point with the baseline at its
+    best point within the same effort: ``path_coincides`` holds if the T-S
+    tip deviation is below a tenth of the baseline's, ``velocity_similar``
+    if the velocity RMSEs are within a factor of 2.
     """
     from ..arm import comparison
 
     ratios = comparison.frontier_ratios(fair)
     best = comparison.best_ts_family(ratios)
-    ts = fair.runs[best].rmse[0]
+    ts_run = fair.runs[best]
+    ts = ts_run.rmse[0]
+    spent = float(ts_run.corrective_effort[0])
     dev_ts = fair.tip_deviation(best, params)
     out = {}
     for key, base in (("fair", FAIR_BASELINE), ("plain", "pid")):
-        b = fair.runs[base].rmse[0]
-        dev_b = fair.tip_deviation(base, params)
+        # The baseline at its best point within the effort the T-S law spent.
+        front = fair.frontiers[base]
+        j = front.best_within(spent)
+        j = int(np.nanargmin(front.cost())) if j is None else j
+        b_run = front.point(j)
+        b = b_run.rmse[0]
+        dev_b = fair.tip_deviation(base, params, run=b_run)
         vel = [float(b[k] / ts[k]) for k in (2, 3)]
-        fr = comparison.frontier_ratio(fair.frontiers[best], fair.frontiers[base])
+        fr = comparison.frontier_ratio(fair.frontiers[best], front)
         span = (
             f"frontier ratio {best} / {base} {fr.minimum:.2g} to {fr.maximum:.2g} "
             f"(median {fr.median:.2g}) over budgets {fr.low:.3g} to {fr.high:.3g} "
@@ -552,16 +560,17 @@ def fair_items(fair, params) -> tuple[str, dict[str, dict]]:
             if len(fr.ratio)
             else f"the frontiers of {best} and {base} do not overlap"
         )
+        at = f"at equal effort ({spent:.3g} N² m² s)"
         out[key] = {
             "ts_beats_pid": (bool(len(fr.ratio)) and fr.maximum < 1.0, span),
             "path_coincides": (
                 bool(dev_ts < 0.1 * dev_b),
-                f"largest tip deviation at the budget: {best} {dev_ts:.2g} m, "
+                f"largest tip deviation {at}: {best} {dev_ts:.2g} m, "
                 f"{base} {dev_b:.2g} m; {span}",
             ),
             "velocity_similar": (
                 bool(all(0.5 <= r <= 2.0 for r in vel)),
-                f"velocity RMSE {base} / {best} at the budget: "
+                f"velocity RMSE {base} / {best} {at}: "
                 + ", ".join(f"{r:.2g}" for r in vel)
                 + f"; {span}",
             ),

@@ -140,7 +140,7 @@
   cell: cell-rejudged
   kind: claim
   published: T-S tip error far below PID's
-  why: largest tip deviation of the best certified T-S family below a tenth of that of the PID with the same feedforward, each at its best point within the budget
+  why: largest tip deviation of the best certified T-S family below a tenth of that of the PID with the same feedforward, the PID at its best point within the effort the T-S law spends
 - id: velocity_similar
   item: Velocity RMSE similar for both controllers
   where: section 5, Figs. 9-12
@@ -148,7 +148,7 @@
   cell: cell-rejudged
   kind: claim
   published: velocity RMSEs of T-S and PID within a factor of two
-  why: ratio of velocity RMSEs, PID with the same feedforward over the best certified T-S family, each at its best point within the budget
+  why: ratio of velocity RMSEs, PID with the same feedforward over the best certified T-S family, at equal effort
 - id: stability_disturbed
   item: Stability guaranteed with the friction disturbance
   where: abstract and section 6
