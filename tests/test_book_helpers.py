@@ -170,3 +170,12 @@ def test_the_zero_tolerance_is_stated_and_small():
 def test_book_table_gives_the_common_names_their_units():
     t = book_table(pd.DataFrame({"q1": [0.1], "dq2": [0.2]}))
     assert list(t.frame.columns) == ["q₁ (rad)", "q̇₂ (rad/s)"]
+
+
+def test_book_table_shows_none_as_a_dash_and_other_objects_as_text():
+    import pandas as pd
+
+    from tspaper.book import book_table
+
+    t = book_table(pd.DataFrame({"a": [None, (1, 2), 0.5]}, index=["x", "y", "z"]))
+    assert t.frame["a"].tolist() == ["—", "(1, 2)", "0.500"]

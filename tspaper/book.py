@@ -154,8 +154,20 @@ class BookTable:
         return self.frame.to_string()
 
 
+def _cell_text(v, digits: int, zero: float) -> str:
+    """One cell: strings kept, None as a dash, numbers typeset, anything else as text."""
+    if isinstance(v, str):
+        return v
+    if v is None:
+        return "—"
+    try:
+        return typeset(v, digits, zero=zero)
+    except (TypeError, ValueError):
+        return str(v)
+
+
 def _column_text(values, digits: int, zero: float) -> list[str]:
-    return [v if isinstance(v, str) else typeset(v, digits, zero=zero) for v in values]
+    return [_cell_text(v, digits, zero) for v in values]
 
 
 def book_table(
