@@ -81,6 +81,11 @@ CONTROLLER_LABELS = {
     "ts": "T-S PDC, certified gains",
     "ts-old": "T-S PDC, first version's gains",
     "ts_paper": "T-S PDC, printed gains",
+    "ct+pid": "computed torque + PID outer loop",
+    "lqi": "gain-scheduled LQR + integral (LQI)",
+    "ts+I": "T-S PDC + integral, certified on the tracking error",
+    "ts+I LQ": "T-S PDC + integral, guaranteed cost, certified on the tracking error",
+    "ts-err": "T-S PDC, certified on the tracking error, no integral",
 }
 
 
