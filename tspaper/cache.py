@@ -2,8 +2,8 @@
 
 :func:`cached` wraps a function so that its result is stored under a key
 made of the function's name and its arguments (hashed by
-:func:`joblib.hash`), in a folder named after :func:`package_hash`, the
-hash of every source file of :mod:`tspaper` and of the versions of the
+``joblib.hash``), in a folder named after :func:`package_hash`, the
+hash of every source file of ``tspaper`` and of the versions of the
 numerical packages (:func:`environment_hash`). The chapters, the scorecard,
 ``python -m tspaper reproduce`` and the tests call the same functions, so
 they read the same entries; a change to any source file gives a new folder
@@ -28,7 +28,7 @@ import tempfile
 import warnings
 from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any
 
 __all__ = [
     "cached",
@@ -40,8 +40,6 @@ __all__ = [
     "clear",
     "CacheWarning",
 ]
-
-F = TypeVar("F", bound=Callable[..., Any])
 
 _SOURCE_SUFFIXES = {".py", ".yaml", ".json"}
 _state = {"off": False}
@@ -62,7 +60,7 @@ def _hash_of(root: str) -> str:
     return digest.hexdigest()[:16]
 
 
-def package_hash(root: str | os.PathLike | None = None) -> str:
+def package_hash(root: str | None = None) -> str:
     """Return 16 hex digits of a SHA-256 over the package sources.
 
     The digest covers the relative path and the bytes of every ``.py``,
@@ -94,7 +92,7 @@ def environment_hash() -> str:
     return hashlib.sha256(";".join(parts).encode()).hexdigest()[:8]
 
 
-def cache_dir() -> Path:
+def cache_dir():
     """Return the folder of this source version's cache entries.
 
     Its name joins :func:`package_hash` and :func:`environment_hash`.
@@ -137,10 +135,10 @@ def clear() -> None:
     shutil.rmtree(cache_dir(), ignore_errors=True)
 
 
-def cached(func: F) -> F:
+def cached(func: Callable[..., Any]) -> Callable[..., Any]:
     """Store ``func``'s results on disk, keyed on the sources and the arguments.
 
-    The arguments must be picklable by :func:`joblib.hash` (numbers, arrays,
+    The arguments must be picklable by ``joblib.hash`` (numbers, arrays,
     dataclasses of them); if they are not, the call computes without the
     cache and a :class:`CacheWarning` says why. The wrapped function keeps
     ``func``'s name, docstring and signature; ``wrapper.uncached`` calls
@@ -203,4 +201,4 @@ def cached(func: F) -> F:
         return value
 
     wrapper.uncached = func  # type: ignore[attr-defined]
-    return wrapper  # type: ignore[return-value]
+    return wrapper

@@ -729,7 +729,7 @@ def fair_comparison(setup: Setup | None = None, **options) -> FairComparison:
     (:data:`REFERENCE_FAMILY`) at its given decay rate. Every family
     operates at its best Pareto point within it (:meth:`Frontier.best_within`),
     never at a point its own family dominates; the given points (printed
-    gains, the designed rate) stay in :attr:`FairComparison.given`. A family
+    gains, the designed rate) stay in ``FairComparison.given``. A family
     whose every swept point costs more than the budget operates at its
     cheapest point (marked by ``cost > level``). Computed once per source
     version and setup (:func:`tspaper.cache.cached`).
@@ -1349,7 +1349,7 @@ def scheduling_check(setup: Setup, family: str, knob: float) -> SchedulingCheck:
     K₀ (k_I, k_P, k_D of each joint on its own error). Each law runs on the
     nominal arm with the comparison's noise, and each is checked for a
     decay-rate certificate on the design's model
-    (:func:`tspaper.ts.lmi.common_lyapunov`).
+    (:func:`tspaper.ts.lmi.analysis.common_lyapunov`).
     """
     from ..ts.lmi import InfeasibleLMI, LMINumericalError, common_lyapunov
 

@@ -361,7 +361,7 @@ def lqr_gain(A: ArrayLike, B: ArrayLike, Q: ArrayLike, R: ArrayLike) -> NDArray:
     """Return the LQR gain K = R⁻¹ Bᵀ P, P the stabilising solution of the CARE.
 
     The same gain as python-control's ``lqr`` (tested against it), from
-    :func:`scipy.linalg.solve_continuous_are` without its input checks and
+    ``scipy.linalg.solve_continuous_are`` without its input checks and
     system objects: a schedule of hundreds of gains takes milliseconds.
     """
     from scipy.linalg import solve, solve_continuous_are

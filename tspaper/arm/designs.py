@@ -693,7 +693,7 @@ def descriptor_design(
 
     With ``disk`` = (c, ρ) (e.g. :data:`POLE_DISK`), the poles of every frozen
     nominal closed loop lie in that disk
-    (:func:`tspaper.ts.lmi.design_descriptor_pdc`).
+    (:func:`tspaper.ts.lmi.descriptor.design_descriptor_pdc`).
     """
     from ..ts.lmi import design_descriptor_pdc
     from .models import descriptor_model
@@ -882,7 +882,7 @@ class TrackingDesign:
     ξ = (∫e, e, ė) (or (e, ė) without the integral), e = q − q_d; the
     memberships are those of the measured q2
     (:class:`tspaper.arm.models.TrackingErrorModel`). :attr:`F`, :attr:`X`,
-    :meth:`gain` and :meth:`extents` are on this physical ξ; :attr:`pdc` is
+    :meth:`gain` and :meth:`extents` are on this physical ξ; ``pdc`` is
     on the model's state (κ∫e, e, ė), κ = ``model.integral_scale``, and so
     are the checks run on it (they do not depend on the coordinates).
 
@@ -1111,7 +1111,7 @@ def tracking_cost_design(
     The LMIs of :func:`tracking_problem` (decay rate
     :data:`REGULATOR_ALPHA`, pole disk, torque limits and the ellipsoid in
     the error region, all with the model's proven mismatch bound) plus the
-    guaranteed cost :class:`tspaper.ts.lmi.GuaranteedCost` with the LQI
+    guaranteed cost :class:`tspaper.ts.lmi.performance.GuaranteedCost` with the LQI
     family's weights (:func:`lq_weights`, scaled to the region): the T-S
     analogue of the LQI, whose gains it approaches on one rule. The cost
     bound covers the nominal blends; the decay rate, the torque limits and
@@ -1139,7 +1139,7 @@ def tracking_cost_designs(
 
 
 def tracking_states(design: TrackingDesign, n: int = 4000, seed: int = 0) -> NDArray:
-    """Random s = (ξ, q_d, q̇_d, q̈_d) for :func:`frozen_check`: (e, ė) in the region, t on the path.
+    """Random s = (ξ, q_d, q̇_d, q̈_d) for :func:`tspaper.ts.lmi.verify.frozen_check`: (e, ė) in the region, t on the path.
 
     s is in the model's coordinates (κ∫e, e, ė). The integral states (which
     the model does not depend on) are normal with the ellipsoid's extents.
@@ -1157,7 +1157,7 @@ def tracking_states(design: TrackingDesign, n: int = 4000, seed: int = 0) -> NDA
 
 
 def tracking_frozen_check(design: TrackingDesign, n: int = 4000, seed: int = 0):
-    """:func:`tspaper.ts.lmi.frozen_check` of the design on the true error dynamics.
+    """:func:`tspaper.ts.lmi.verify.frozen_check` of the design on the true error dynamics.
 
     At :func:`tracking_states`: A_cl = A(ξ, t) − B(q2) Σ h_j F_j with the
     true A (nominal part and the exact mismatch D) and the memberships of
@@ -1202,7 +1202,7 @@ def lqi_schedule(params, ref, omega: float, every: int = 50) -> tuple[NDArray, N
 
     The linearisation of :func:`tspaper.arm.controllers.reference_linearisation`
     (u = τ_d + G(q) − G(q_d) + v, e = q − q_d), augmented with ∫e by
-    :func:`tspaper.ts.augment_matrices`. Weights
+    :func:`tspaper.ts.augment.augment_matrices`. Weights
     Q = diag(ω⁶, ω⁶, ω⁴, ω⁴, ω², ω²), R = diag(m̄)⁻², m̄ the diagonal of M at
     the start: the LQR family's weights of
     :func:`tspaper.arm.controllers.lqr_schedule` with the next power of ω on
@@ -1277,7 +1277,7 @@ def tracking_certificates(
 
     One row per α: the LMI outcome; for a certified design the largest gain
     ‖F_i‖ (physical ξ), the ellipsoid's extents along e1, e2 (and ∫e1), the
-    worst values of :func:`tspaper.ts.lmi.simplex_check` and of
+    worst values of :func:`tspaper.ts.lmi.verify.simplex_check` and of
     :func:`tracking_frozen_check` at ``states`` states (negative: passed),
     the 1 kHz rate of :func:`tracking_sampled_rate` (nan if none of its grid
     holds), and the dry-friction level of :func:`tracking_friction_bound`

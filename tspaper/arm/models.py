@@ -441,12 +441,12 @@ class TrackingErrorModel(SectorModel):
     """A T-S model of the arm's tracking-error dynamics (:func:`tracking_error_model`).
 
     The state is ξ = (κ∫e1, κ∫e2, e1, e2, ė1, ė2) (``integral=True``, κ =
-    :attr:`integral_scale`) or ξ = (e1, e2, ė1, ė2), with e = q − q_d; the input is the feedback v of
-    u = τ_d + G(q) − G(q_d) + v. Unlike other models, :meth:`memberships`
-    and :attr:`premises` take the MEASURED arm state x = (q1, q2, q̇1, q̇2)
+    ``integral_scale``) or ξ = (e1, e2, ė1, ė2), with e = q − q_d; the input is the feedback v of
+    u = τ_d + G(q) − G(q_d) + v. Unlike other models, ``memberships``
+    and ``premises`` take the MEASURED arm state x = (q1, q2, q̇1, q̇2)
     (..., 4), not ξ: the premises (cos q2, z11) are those of the measured
     q2 = q_d2 + e2, with the product memberships of
-    :class:`~tspaper.ts.sector.SectorModel` over :attr:`bounds`.
+    :class:`~tspaper.ts.sector.SectorModel` over ``bounds``.
 
     Attributes
     ----------
@@ -556,7 +556,7 @@ class TrackingErrorModel(SectorModel):
         """Return the true (A, B), ξ' = A ξ + B v, at s = (ξ, q_d, q̇_d, q̈_d) (..., n + 6).
 
         A is the nominal A(q2) plus the mismatch D in the ë rows; the form
-        :func:`tspaper.ts.lmi.frozen_check` takes (``exact``).
+        :func:`tspaper.ts.lmi.verify.frozen_check` takes (``exact``).
         """
         xi, qd, dqd, ddqd = self.split(s)
         o = self.offset
@@ -579,7 +579,7 @@ class TrackingErrorModel(SectorModel):
         return _tracking_matrices(self.params, self.integral, self.integral_scale)(z)
 
     def in_region(self, xi: ArrayLike) -> NDArray:
-        """Boolean mask: (e, ė) of ξ inside :attr:`error_region`."""
+        """Boolean mask: (e, ė) of ξ inside ``error_region``."""
         xi = np.asarray(xi, float)
         return self.error_region.contains(xi[..., self.offset :])
 
@@ -634,7 +634,7 @@ def tracking_error_model(
     affine in z11 and z10 = z11 cos q2; A and B are therefore multi-affine in
     the premises (cos q2, z11) of the measured q2, and the 4 rules represent
     this part exactly. With ``integral`` the state is augmented by the
-    integrals of y = κ e (:func:`tspaper.ts.augment_integral`),
+    integrals of y = κ e (:func:`tspaper.ts.augment.augment_integral`),
     ξ = (κ∫e, e, ė); κ = ``integral_scale`` only rescales the LMI variable.
 
     **Mismatch.** The bracketed terms vanish at e = 0. With

@@ -251,11 +251,11 @@ def reference_bounds(path: LPath, params, slices: int = 400) -> ReferenceBounds:
     """Proven bounds of q_d, |q̇_d| and |q̈_d| over the whole of ``path``.
 
     Each segment is cut into ``slices`` pieces of equal length; on each
-    piece the bounds of :func:`_piece_bounds` hold by interval arguments
+    piece the bounds of ``_piece_bounds`` hold by interval arguments
     (monotone maps, exact ranges of sin and cos, the maxima of the
     minimum-jerk profile), so their union holds on the path. The rests add
     only the end points (q̇_d = q̈_d = 0). Every bound is widened by
-    :data:`ROUNDING` relative, against rounding. Not a sampled maximum: a
+    ``ROUNDING`` relative, against rounding. Not a sampled maximum: a
     sampled maximum lies below these bounds (tested).
 
     Raises
