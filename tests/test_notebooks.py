@@ -33,14 +33,35 @@ def test_book_builds_without_warnings(built_book):
     assert not warnings, "\n".join(warnings[:20])
 
 
+def _executed(built_book, chapter: str) -> dict:
+    """Return the chapter's notebook as this build executed it.
+
+    The build executes every chapter into its own, emptied jupyter-cache
+    (book/_ext/tspaper_parallel.py); the cached notebook holds the execution
+    counts, which the copy under ``jupyter_execute`` does not keep.
+    """
+    from jupyter_cache import get_cache
+
+    for folder in (built_book.html.parent / ".jupyter_cache").glob("*"):
+        if not folder.is_dir():
+            continue
+        cache = get_cache(str(folder))
+        for record in cache.list_cache_records():
+            if record.uri.endswith(f"/{chapter}.md"):
+                return json.loads(
+                    (folder / "executed" / record.hashkey / "base.ipynb").read_text()
+                )
+    return json.loads(
+        (built_book.html.parent / "jupyter_execute" / f"{chapter}.ipynb").read_text()
+    )
+
+
 @pytest.mark.parametrize("chapter", chapters())
 def test_chapter_was_executed_without_error(built_book, chapter):
     source = (BOOK / f"{chapter}.md").read_text()
     if "code-cell" not in source:
         pytest.skip(f"{chapter} has no code cells: nothing to execute")
-    nb = json.loads(
-        (built_book.html.parent / "jupyter_execute" / f"{chapter}.ipynb").read_text()
-    )
+    nb = _executed(built_book, chapter)
     code = [c for c in nb["cells"] if c["cell_type"] == "code"]
     assert code, f"{chapter}: no code cells in the executed notebook"
     errors = [
