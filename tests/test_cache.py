@@ -92,3 +92,28 @@ def test_an_unreadable_entry_is_recomputed_with_a_warning(store):
     with pytest.warns(cache.CacheWarning, match="unreadable"):
         assert square(7) == 49
     assert calls == [7, 7]
+
+
+def test_a_dataclass_argument_counts_by_its_fields_not_its_cached_values(store):
+    from dataclasses import dataclass
+    from functools import cached_property
+
+    @dataclass(frozen=True)
+    class Arm:
+        mass: float
+
+        @cached_property
+        def doubled(self):
+            return 2 * self.mass
+
+    calls = []
+
+    @cache.cached
+    def weight(arm):
+        calls.append(arm.mass)
+        return arm.mass
+
+    fresh, used = Arm(1.5), Arm(1.5)
+    used.doubled  # fills the instance's __dict__, as a computation may
+    weight(fresh), weight(used)
+    assert calls == [1.5]

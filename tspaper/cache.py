@@ -21,6 +21,7 @@ T-S models (their premise functions).
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import functools
 import hashlib
 import os
@@ -135,11 +136,35 @@ def clear() -> None:
     shutil.rmtree(cache_dir(), ignore_errors=True)
 
 
+def _key_of(value):
+    """Return ``value`` as what it states: a dataclass by its fields, recursively.
+
+    A dataclass may carry values cached on the instance (a ``cached_property``
+    filled by an earlier computation); its fields alone say what it is, so
+    that equal arguments hash alike in every process.
+    """
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return (
+            type(value).__module__,
+            type(value).__qualname__,
+            tuple(
+                (f.name, _key_of(getattr(value, f.name)))
+                for f in dataclasses.fields(value)
+            ),
+        )
+    if isinstance(value, (list, tuple)):
+        return (type(value).__name__, tuple(_key_of(v) for v in value))
+    if isinstance(value, dict):
+        return ("dict", tuple((k, _key_of(v)) for k, v in value.items()))
+    return value
+
+
 def cached(func: Callable[..., Any]) -> Callable[..., Any]:
     """Store ``func``'s results on disk, keyed on the sources and the arguments.
 
-    The arguments must be picklable by ``joblib.hash`` (numbers, arrays,
-    dataclasses of them); if they are not, the call computes without the
+    The arguments must be hashable by ``joblib.hash`` (numbers, arrays,
+    dataclasses of them, a dataclass counted by its fields only); if they
+    are not, the call computes without the
     cache and a :class:`CacheWarning` says why. The wrapped function keeps
     ``func``'s name, docstring and signature; ``wrapper.uncached`` calls
     ``func`` directly.
@@ -163,7 +188,7 @@ def cached(func: Callable[..., Any]) -> Callable[..., Any]:
         import joblib
 
         try:
-            key = joblib.hash((name, args, sorted(kwargs.items())))
+            key = joblib.hash((name, _key_of(args), _key_of(sorted(kwargs.items()))))
         except Exception as exc:  # closures or open handles among the arguments
             warnings.warn(
                 f"{name}: arguments cannot be hashed ({exc}); not cached",
