@@ -10,8 +10,8 @@ they read the same entries; a change to any source file gives a new folder
 and everything is computed again.
 
 The folder is ``$TSPAPER_CACHE_DIR`` if set, else ``_build/tspaper-cache``
-of the source checkout (next to the book's ``_build/html``), else
-``~/.cache/tspaper``. ``TSPAPER_CACHE=off`` (or :func:`disabled`) turns the
+at the root of the source checkout, else ``~/.cache/tspaper`` for an
+installed package. ``TSPAPER_CACHE=off`` (or :func:`disabled`) turns the
 cache off: every call computes afresh and nothing is written.
 
 Values are stored with cloudpickle, which also stores the closures of the
