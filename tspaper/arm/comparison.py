@@ -273,19 +273,24 @@ def _ts(setup: Setup, knob: NDArray):
     )
 
 
+def _certified_law(setup: Setup, found: dict, knobs: tuple, name: str):
+    """Return a PDC tracking law with one certified design per knob value (gains on ξ)."""
+    bad = sorted(k for k, d in found.items() if isinstance(d, Exception))
+    if bad:
+        raise ValueError(f"no certified {name} design at knob = {bad}")
+    gains = np.stack([found[k].F for k in knobs])
+    return PDCTracking(
+        setup.params, gains, clipped_memberships(found[knobs[0]].model), name=name
+    )
+
+
 def _tracking(integral: bool, name: str):
     def build(setup: Setup, knob: NDArray):
         alphas = tuple(float(a) for a in np.atleast_1d(knob))
         found = designs.tracking_error_designs(
             setup.params, setup.path, alphas, integral
         )
-        bad = {a: d for a, d in found.items() if isinstance(d, Exception)}
-        if bad:
-            raise ValueError(f"no certified {name} design at alpha = {sorted(bad)}")
-        gains = np.stack([found[a].F for a in alphas])
-        return PDCTracking(
-            setup.params, gains, clipped_memberships(found[alphas[0]].model), name=name
-        )
+        return _certified_law(setup, found, alphas, name)
 
     return build
 
@@ -293,13 +298,7 @@ def _tracking(integral: bool, name: str):
 def _tracking_cost(setup: Setup, knob: NDArray):
     omegas = tuple(float(w) for w in np.atleast_1d(knob))
     found = designs.tracking_cost_designs(setup.params, setup.path, omegas)
-    bad = sorted(w for w, d in found.items() if isinstance(d, Exception))
-    if bad:
-        raise ValueError(f"no certified guaranteed-cost design at omega = {bad}")
-    gains = np.stack([found[w].F for w in omegas])
-    return PDCTracking(
-        setup.params, gains, clipped_memberships(found[omegas[0]].model), name="ts+I LQ"
-    )
+    return _certified_law(setup, found, omegas, "ts+I LQ")
 
 
 def _ct_pid(setup: Setup, knob: NDArray):
