@@ -250,9 +250,9 @@ def table2(params=PAPER_PARAMS) -> Evidence:
 #: Readings of the weight definitions for the Table 3 test: which index of
 #: w_k. is the grade of the minimum of each of z5, z10, z11.
 WEIGHT_READINGS = {
-    "eq. (6) for all: w·0 = (max - z)/(max - min)": (0, 0, 0),
-    "section 4 for all: w·0 = (z - min)/(max - min)": (1, 1, 1),
-    "mixed: eq. (6) for z5, section 4 for z10, z11": (0, 1, 1),
+    "paper eq. (6) for all: w·0 = (max - z)/(max - min)": (0, 0, 0),
+    "paper section 4 for all: w·0 = (z - min)/(max - min)": (1, 1, 1),
+    "mixed: paper eq. (6) for z5, section 4 for z10, z11": (0, 1, 1),
 }
 
 
