@@ -194,15 +194,11 @@ def stribeck(dq1, dq2, net1, net2, i11, i12, i22, ts, tc, vs, band):
 
 
 @njit(**_JIT)
-def plant_step(q1, q2, w1, w2, tau1, tau2, h, c7, f4):
-    """Friction, Karnopp reset and one RK4 step; ``f4 = (τs, τc, vs, v_stick)``.
+def _karnopp(conf, w1, w2, tau1, tau2, k1, k2, ts, tc, vs, band):
+    """Friction torques at the angles of ``conf`` and the Karnopp reset of stuck rates.
 
-    Returns (q1, q2, q̇1, q̇2, τf1, τf2, stuck1, stuck2), the friction and
-    the flags at the start of the step.
+    Returns (w1, w2, tf1, tf2, stuck1, stuck2); no friction when ts = 0.
     """
-    a1, a2, a3, a4, a5, k1, k2 = c7
-    ts, tc, vs, band = f4
-    conf = configuration_terms(q1, q2, a1, a2, a3, a4, a5)
     tf1 = 0.0
     tf2 = 0.0
     st1 = False
@@ -218,6 +214,22 @@ def plant_step(q1, q2, w1, w2, tau1, tau2, h, c7, f4):
             w1 = 0.0
         if st2:
             w2 = 0.0
+    return w1, w2, tf1, tf2, st1, st2
+
+
+@njit(**_JIT)
+def plant_step(q1, q2, w1, w2, tau1, tau2, h, c7, f4):
+    """Friction, Karnopp reset and one RK4 step; ``f4 = (τs, τc, vs, v_stick)``.
+
+    Returns (q1, q2, q̇1, q̇2, τf1, τf2, stuck1, stuck2), the friction and
+    the flags at the start of the step.
+    """
+    a1, a2, a3, a4, a5, k1, k2 = c7
+    ts, tc, vs, band = f4
+    conf = configuration_terms(q1, q2, a1, a2, a3, a4, a5)
+    w1, w2, tf1, tf2, st1, st2 = _karnopp(
+        conf, w1, w2, tau1, tau2, k1, k2, ts, tc, vs, band
+    )
     q1, q2, w1, w2 = rk4_step(q1, q2, w1, w2, tau1 - tf1, tau2 - tf2, h, c7, conf)
     return q1, q2, w1, w2, tf1, tf2, st1, st2
 
@@ -303,16 +315,9 @@ def plant_step_fast(q1, q2, w1, w2, tau1, tau2, h, c7, f4):
     st2 = False
     if ts > 0:
         conf = _shifted_conf(trig, 0.0, 0.0, a1, a2, a3, a4, a5)
-        h1, h2, m11, m12, m22 = bias_from(conf, w1, w2, k1, k2)
-        inv = 1.0 / (m11 * m22 - m12 * m12)
-        tf1, tf2, st1, st2 = stribeck(
-            w1, w2, tau1 - h1, tau2 - h2, m22 * inv, -m12 * inv, m11 * inv,
-            ts, tc, vs, band,
-        )  # fmt: skip
-        if st1:
-            w1 = 0.0
-        if st2:
-            w2 = 0.0
+        w1, w2, tf1, tf2, st1, st2 = _karnopp(
+            conf, w1, w2, tau1, tau2, k1, k2, ts, tc, vs, band
+        )
     q1, q2, w1, w2 = rk4_step_fast(q1, q2, w1, w2, tau1 - tf1, tau2 - tf2, h, c7, trig)
     return q1, q2, w1, w2, tf1, tf2, st1, st2
 
